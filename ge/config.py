@@ -25,6 +25,8 @@ from ge.initialisation import METHODS, InitSpec
 from ge.operators import CROSSOVERS, MUTATIONS
 from ge.selection import TIE_BREAKS
 
+HELDOUT_SEED = 1000  # recon_env.variants' convention: variants from this seed up are held out
+
 PACKAGE_DIR = Path(__file__).parent
 
 
@@ -86,6 +88,11 @@ class EvaluationSection:
     Generation ``g`` is evaluated on seeds ``seed + k`` for ``k < episodes`` (fixed) or
     ``seed + g * episodes + k`` (``rotate_seeds``); every individual of a generation gets the
     same seeds. With rotation, the elites are re-evaluated on the new seeds.
+
+    Validation (``validation_episodes > 0``): at the end of the run the best phenotype of every
+    generation and the ``validation_top`` best of the last population are evaluated on seeds
+    ``validation_seed + k``; the best of them on those seeds is the run's result (a rotating,
+    noisy training fitness is a poor judge of the final pick).
     """
 
     episodes: int = 0
@@ -95,6 +102,17 @@ class EvaluationSection:
     retries: int = 2  # re-runs of a task whose worker died, before it is scored worst
     episode_time_limit: float = 0.0  # s of wall time per episode, then scored worst; 0: none
     refine_top: int = 0  # multi-fidelity: re-evaluate the best k per generation (rollout only)
+    validation_episodes: int = 0
+    validation_seed: int = 900
+    validation_top: int = 10
+
+    def last_seed(self, generations: int) -> int:
+        """The highest seed a run of ``generations`` generations trains on."""
+        return max(self.seeds(generations if self.rotate_seeds else 0), default=self.seed)
+
+    def validation_seeds(self) -> tuple[int, ...]:
+        """The seeds of the final validation (empty: none)."""
+        return tuple(range(self.validation_seed, self.validation_seed + self.validation_episodes))
 
     def seeds(self, generation: int) -> tuple[int, ...]:
         """The evaluation seeds of ``generation``."""
@@ -124,6 +142,7 @@ class RolloutSection:
     refine_flight_model: str = "jsbsim"  # flight model of [evaluation] refine_top
     team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
+    variants: bool = False  # seed k plays variant k of each scenario ("scenario3~k")
 
 
 FITNESS_KINDS: dict[str, type] = {"santafe": SantaFeSection, "rollout": RolloutSection}
@@ -257,7 +276,26 @@ def validate(cfg: RunConfig) -> RunConfig:
                e.episodes)
         _check(bool(cfg.fitness.scenarios), p, "[fitness] scenarios", "a non-empty list",
                list(cfg.fitness.scenarios))
+        _check_variant_seeds(cfg)
+    _check(e.validation_episodes >= 0, p, "[evaluation] validation_episodes", ">= 0",
+           e.validation_episodes)
+    _check(e.validation_top >= 1, p, "[evaluation] validation_top", ">= 1", e.validation_top)
     return cfg
+
+
+def _check_variant_seeds(cfg: RunConfig) -> None:
+    """Training seeds stay below the validation seeds, and variant seeds below the held-out
+    range (:data:`HELDOUT_SEED`), so nothing evaluated later was trained on."""
+    p, e = cfg.path, cfg.evaluation
+    last = e.last_seed(cfg.run.generations)
+    if e.validation_episodes:
+        _check(last < e.validation_seed, p, "[evaluation] validation_seed",
+               f"above the last training seed ({last})", e.validation_seed)
+    if cfg.fitness.variants:
+        top = e.validation_seed + e.validation_episodes - 1 if e.validation_episodes else last
+        _check(top < HELDOUT_SEED, p, "[evaluation] seeds",
+               f"below {HELDOUT_SEED} with [fitness] variants (held-out variants start there); "
+               f"the highest seed used is", top)
 
 
 def _resolve(path: str, base: Path, package_folder: str, suffix: str) -> str:

@@ -65,6 +65,7 @@ class RunState:
     logged: int = 0  # history records already written to the run log
     best: Individual | None = None  # best individual seen so far
     refined: dict[Task, Fitness] = field(default_factory=dict)  # cache of the refine fidelity
+    champions: list[Individual] = field(default_factory=list)  # each generation's best
 
 
 class Evolution:
@@ -247,6 +248,7 @@ class Evolution:
         if state.best is None or _better(champion.fitness, state.best.fitness,
                                          self.config.selection.tie_break):
             state.best = champion
+        state.champions.append(champion)
         record = generation_record(
             state.generation, fits, [i.phenotype for i in pop], best_index, state.history,
             stats, self._draws, self._invalid_draws, time.perf_counter() - t0,
@@ -272,6 +274,38 @@ class Evolution:
             if on_generation:
                 on_generation(record)
         return self.state
+
+
+    def validate(self) -> list[Individual]:
+        """The final pick on the validation seeds (:class:`~ge.config.EvaluationSection`).
+
+        Candidates: every generation's champion and the ``validation_top`` best of the last
+        population, one per phenotype. Each is evaluated on the validation seeds; the best of
+        them there becomes ``state.best`` (carrying its validation fitness). Returns the
+        candidates with their validation fitness, best first (empty without validation).
+        """
+        state, e = self.state, self.config.evaluation
+        seeds, tie_break = e.validation_seeds(), self.config.selection.tie_break
+        if state is None or not seeds:
+            return []
+        candidates: dict[str, Individual] = {}
+        for ind in reversed(state.champions):
+            if ind.valid:
+                candidates.setdefault(ind.phenotype, ind)
+        pop, best_of_last = state.population, set()
+        for i in rank_order([i.fitness for i in pop], tie_break):
+            if len(best_of_last) == e.validation_top:
+                break
+            if pop[i].valid:
+                best_of_last.add(pop[i].phenotype)
+                candidates.setdefault(pop[i].phenotype, pop[i])
+        fits, _ = self.evaluator.evaluate(list(candidates), seeds, {})
+        checked = [Individual(ind.genome, ind.phenotype, ind.used_codons, fit)
+                   for ind, fit in zip(candidates.values(), fits, strict=True)]
+        order = rank_order([i.fitness for i in checked], tie_break)
+        checked = [checked[i] for i in order]
+        state.best = checked[0]
+        return checked
 
 
 def _better(a: Fitness, b: Fitness, tie_break: tuple[str, ...]) -> bool:

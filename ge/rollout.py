@@ -8,6 +8,11 @@ end, which equals the undiscounted return); the extra fields hold the success ra
 per-episode details. The env is reached only through ``gymnasium.make(env_id, **kwargs)``; one
 env per scenario is built on first use and kept (warm) for every later evaluation in the same
 process, and dropped when the object is pickled into a worker.
+
+With ``variants=True`` an evaluation seed ``k`` plays scenario variant ``k`` of each listed
+scenario (``"scenario3~k"``, see :mod:`recon_env.variants`) with episode seed ``k``: rotating
+seeds then train on a new sample of a variant family every generation. Variant envs are kept
+in a small most-recently-used pool.
 """
 
 from __future__ import annotations
@@ -23,6 +28,8 @@ import bt
 from ge.config import RolloutSection
 from ge.fitness import Fitness
 
+VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
+
 
 class RolloutFitness:
     """Mean mission score of a BT phenotype over scenarios x evaluation seeds."""
@@ -34,6 +41,7 @@ class RolloutFitness:
         flight_model: str = "kinematic",
         max_steps: int = 0,
         env_kwargs: dict[str, Any] | None = None,
+        variants: bool = False,
     ) -> None:
         if not scenarios:
             raise ValueError("RolloutFitness needs at least one scenario")
@@ -42,6 +50,7 @@ class RolloutFitness:
         self.flight_model = flight_model
         self.max_steps = max_steps
         self.env_kwargs = dict(env_kwargs or {})
+        self.variants = variants
         self._envs: dict[str, gymnasium.Env] = {}
 
     @classmethod
@@ -50,18 +59,33 @@ class RolloutFitness:
         if section.team_prefix:
             return TeamRolloutFitness(section.env_id, section.scenarios, section.flight_model,
                                       section.env_kwargs, section.team_prefix,
-                                      section.others_tree)
+                                      section.others_tree, section.variants)
         return cls(section.env_id, section.scenarios, section.flight_model, section.max_steps,
-                   section.env_kwargs)
+                   section.env_kwargs, section.variants)
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_envs"] = {}  # envs are rebuilt (once) in the receiving process
         return state
 
+    def cases(self, seeds: tuple[int, ...]) -> list[tuple[str, int]]:
+        """The (scenario, episode seed) pairs an evaluation on ``seeds`` plays."""
+        if self.variants:
+            return [(f"{s}~{k}", k) for s in self.scenarios for k in seeds or (0,)]
+        return [(s, k) for s in self.scenarios for k in seeds or (0,)]
+
+    def _warm(self, scenario: str) -> Any:
+        """The kept env of ``scenario`` or None; variant envs beyond the pool are closed."""
+        env = self._envs.pop(scenario, None)
+        if env is not None:
+            self._envs[scenario] = env  # most recently used last
+        while len(self._envs) > VARIANT_POOL + len(self.scenarios):
+            self._envs.pop(next(iter(self._envs))).close()
+        return env
+
     def env(self, scenario: str) -> gymnasium.Env:
         """The warm env of ``scenario`` (built on first use)."""
-        if scenario not in self._envs:
+        if self._warm(scenario) is None:
             if ":" not in self.env_id and self.env_id.startswith("Recon-"):
                 import recon_env  # noqa: F401 - registers Recon-v0
 
@@ -110,7 +134,7 @@ class RolloutFitness:
     def __call__(self, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
         """Fitness of one phenotype on every (scenario, seed); raises on a bad tree."""
         tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
-        episodes = [self.episode(tree, s, seed) for s in self.scenarios for seed in seeds or (0,)]
+        episodes = [self.episode(tree, s, seed) for s, seed in self.cases(seeds)]
         return Fitness(statistics.fmean(e["score"] for e in episodes), {
             "success_rate": statistics.fmean(e["outcome"] == "success" for e in episodes),
             "complexity": bt.complexity(tree),
@@ -123,9 +147,8 @@ class RolloutFitness:
         tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
         simple = bt.simplify(tree, self.vocabulary)
         trace = bt.Trace(simple, record=False)  # one trace over all the episodes
-        for scenario in self.scenarios:
-            for seed in seeds or (0,):
-                self.episode(simple, scenario, seed, trace)
+        for scenario, seed in self.cases(seeds):
+            self.episode(simple, scenario, seed, trace)
         # pruning can leave single-child composites behind: simplify once more
         pruned = bt.simplify(bt.prune(simple, trace), self.vocabulary)
         check = self(bt.to_text(pruned), seeds)
@@ -158,13 +181,13 @@ class TeamRolloutFitness(RolloutFitness):
     def __init__(self, env_id: str = "recon_env:parallel_env",
                  scenarios: Sequence[str] = ("scenario4",), flight_model: str = "kinematic",
                  env_kwargs: dict[str, Any] | None = None, team_prefix: str = "blue",
-                 others_tree: str = "patrol") -> None:
-        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs)
+                 others_tree: str = "patrol", variants: bool = False) -> None:
+        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs, variants)
         self.team_prefix, self.others_tree = team_prefix, others_tree
 
     def env(self, scenario: str) -> Any:
         """The warm parallel env of ``scenario`` (built on first use)."""
-        if scenario not in self._envs:
+        if self._warm(scenario) is None:
             module, _, name = self.env_id.partition(":")
             factory = getattr(importlib.import_module(module), name)
             self._envs[scenario] = factory(scenario=scenario, flight_model=self.flight_model,

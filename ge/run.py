@@ -2,7 +2,9 @@
 
 The output folder (``[run] out`` or ``--out``) receives ``generations.jsonl``,
 ``generations.csv``, ``summary.json``, ``best.txt``, ``progress.png`` and ``checkpoints/``
-(see :mod:`ge.checkpoint`; ``resume=`` continues from one).
+(see :mod:`ge.checkpoint`; ``resume=`` continues from one). With ``[evaluation]
+validation_episodes`` the result is the best candidate on the validation seeds, and the tree is
+pruned by its episodes there.
 """
 
 from __future__ import annotations
@@ -104,6 +106,7 @@ def run_evolution(
 
         state = evolution.run(on_generation)
         checkpoints.flush()
+        validated = evolution.validate()
     except KeyboardInterrupt:
         checkpoints.flush()
         raise
@@ -114,7 +117,7 @@ def run_evolution(
         if refiner is not None:
             refiner.close()
     best = state.best
-    summary = _summary(cfg, state, fitness)
+    summary = _summary(cfg, state, fitness, validated)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     (out / "best.txt").write_text(_best_text(summary))
     plot = plot_history(state.history, out / "progress.png",
@@ -126,8 +129,10 @@ def _short(x: float | None) -> str:
     return "-" if x is None else f"{x:.4g}"
 
 
-def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction) -> dict[str, Any]:
+def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction,
+             validated: list[Individual]) -> dict[str, Any]:
     best = state.best
+    seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(state.generation)
     history = state.history
     first_success = next((h["generation"] for h in history if h["successful"] > 0), None)
     summary: dict[str, Any] = {
@@ -142,10 +147,16 @@ def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction) -> dict[
         "cache_hits": sum(h["cache_hits"] + h["duplicates"] for h in history),
         "requests": sum(h["requests"] for h in history),
         "wall_time": sum(h["wall_time"] for h in history),
+        "selected_on": f"validation seeds {seeds[0]}-{seeds[-1]}" if validated else "training",
     }
+    if validated:
+        summary["validation"] = [
+            {"phenotype": i.phenotype, "fitness": i.fitness.value,
+             "success_rate": i.fitness.extra.get("success_rate"),
+             "complexity": i.fitness.extra.get("complexity")} for i in validated]
     describe = getattr(fitness, "describe", None)
     if describe is not None and best.phenotype is not None:
-        summary["tree"] = describe(best.phenotype, cfg.evaluation.seeds(state.generation))
+        summary["tree"] = describe(best.phenotype, seeds)
     return summary
 
 

@@ -34,6 +34,7 @@ def test_evolve_writes_log_summary_and_plot(tmp_path, capsys):
     assert len(csv_rows) == 5 and csv_rows[0].startswith("generation,best,mean")
     summary = json.loads((out / "summary.json").read_text())
     assert summary["seed"] == 2 and summary["best_phenotype"] in printed
+    assert summary["selected_on"] == "training" and "validation" not in summary
     assert (out / "progress.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -69,6 +69,15 @@ elitism = 4
         ({"init": {"max_depth": 50}}, "[init] max_depth must be <= [grammar] max_depth (30)"),
         ({"grammar": {"file": ""}}, "[grammar] file must be a .bnf path"),
         ({"run": []}, "c.toml: [run] must be a table"),
+        ({"fitness": {"kind": "rollout"}, "evaluation": {"episodes": 10, "seed": 895,
+                                                         "validation_episodes": 5}},
+         "[evaluation] validation_seed must be above the last training seed (904)"),
+        ({"fitness": {"kind": "rollout", "variants": True}, "run": {"generations": 100},
+          "evaluation": {"episodes": 10, "rotate_seeds": True}},
+         "[evaluation] seeds must be below 1000 with [fitness] variants"),
+        ({"fitness": {"kind": "rollout", "variants": True}, "evaluation": {
+            "episodes": 2, "validation_episodes": 200}}, "the highest seed used is, got 1099"),
+        ({"evaluation": {"validation_top": 0}}, "[evaluation] validation_top must be >= 1"),
     ],
 )
 def test_bad_config_names_file_and_key(data, needle):

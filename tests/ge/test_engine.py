@@ -153,3 +153,45 @@ def test_plain_float_fitness_and_measure_callable():
     state = Evolution(config(), length, measure=lambda p: (len(p), 1)).run()
     best = state.best.fitness
     assert isinstance(best, Fitness) and best.extra["complexity"] == len(state.best.phenotype)
+
+
+class ShortOnValidation:
+    """The ant's food on training seeds; on validation seeds (>= 900) shorter programs win."""
+
+    def __init__(self):
+        self.ant = SantaFeFitness()
+        self.calls = []
+
+    def __call__(self, phenotype, seeds):
+        self.calls.append((phenotype, seeds))
+        if seeds and seeds[0] >= 900:
+            return Fitness(-float(len(phenotype)), {"success_rate": 0.0})
+        return self.ant(phenotype, seeds)
+
+
+def test_validation_picks_the_best_candidate_on_the_validation_seeds():
+    fit = ShortOnValidation()
+    evolution = Evolution(config(evaluation={"episodes": 1, "validation_episodes": 3,
+                                             "validation_top": 5}), fit)
+    state = evolution.run()
+    checked = evolution.validate()
+    validation_calls = [p for p, s in fit.calls if s == (900, 901, 902)]
+    champions = {c.phenotype for c in state.champions}
+    assert champions <= set(validation_calls) and len(validation_calls) == len(set(
+        validation_calls)) == len(checked)
+    assert len(set(validation_calls) - champions) <= 5
+    shortest = min(validation_calls, key=len)
+    assert state.best.phenotype == checked[0].phenotype and len(state.best.phenotype) == len(
+        shortest)
+    assert state.best.fitness.value == -len(shortest)
+    assert [c.fitness.value for c in checked] == sorted((c.fitness.value for c in checked),
+                                                        reverse=True)
+
+
+def test_without_validation_the_training_best_stands():
+    fit = ShortOnValidation()
+    evolution = Evolution(config(evaluation={"episodes": 1}), fit)
+    state = evolution.run()
+    best = state.best
+    assert evolution.validate() == [] and state.best is best
+    assert all(s == (0,) for _, s in fit.calls)

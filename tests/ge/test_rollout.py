@@ -9,7 +9,8 @@ from ge.config import parse_config
 from ge.engine import Evolution
 from ge.evaluation import SerialExecutor, evaluate_safely
 from ge.executors.pool import PoolExecutor
-from ge.rollout import RolloutFitness
+from ge.rollout import VARIANT_POOL, RolloutFitness
+from ge.run import run_evolution
 
 GOOD = ("reactive_fallback(reactive_sequence(target_classified, sensor_wide, report_target, "
         "return_to_base), reactive_sequence(target_detected, sensor_narrow, comms_silent, "
@@ -76,3 +77,42 @@ def test_recon_evolution_is_the_same_serial_and_pooled():
     strip = [{k: v for k, v in h.items() if k != "wall_time"} for h in serial.history]
     assert strip == [{k: v for k, v in h.items() if k != "wall_time"} for h in pooled.history]
     assert [i.fitness for i in serial.population] == [i.fitness for i in pooled.population]
+
+
+def test_variants_play_variant_k_with_seed_k_and_keep_a_bounded_pool():
+    fit = RolloutFitness(scenarios=("scenario1", "scenario2"), variants=True)
+    assert fit.cases((3, 4)) == [("scenario1~3", 3), ("scenario1~4", 4), ("scenario2~3", 3),
+                                 ("scenario2~4", 4)]
+    result = fit(GOOD, (5,))
+    assert [e["scenario"] for e in result.extra["episodes"]] == ["scenario1~5", "scenario2~5"]
+    plain = RolloutFitness(scenarios=("scenario1", "scenario2"))
+    assert plain.cases((5,)) == [("scenario1", 5), ("scenario2", 5)]
+    assert [e["score"] for e in result.extra["episodes"]] != [
+        e["score"] for e in plain(GOOD, (5,)).extra["episodes"]]
+    for k in range(40):
+        fit.env(f"scenario1~{k}")
+    assert len(fit._envs) <= VARIANT_POOL + 3
+    fit.close()
+    plain.close()
+
+
+def test_a_variant_run_picks_its_tree_on_validation_variants(tmp_path):
+    cfg = parse_config({
+        "run": {"seed": 3, "population": 6, "generations": 1, "progress": False,
+                "out": str(tmp_path / "run")},
+        "grammar": {"file": "recon"},
+        "init": {"min_size": 12, "max_size": 30},
+        "evaluation": {"episodes": 1, "seed": 10, "rotate_seeds": True,
+                       "validation_episodes": 2, "validation_top": 2},
+        "fitness": {"kind": "rollout", "scenarios": ["scenario1"], "variants": True},
+    }, "variants.toml")
+    result = run_evolution(cfg)
+    summary = result.summary
+    assert summary["selected_on"] == "validation seeds 900-901"
+    picked = summary["validation"][0]
+    assert picked["phenotype"] == summary["best_phenotype"]
+    assert picked["fitness"] == summary["best_fitness"] == max(
+        v["fitness"] for v in summary["validation"])
+    scenarios = {e["scenario"] for e in result.best.fitness.extra["episodes"]}
+    assert scenarios == {"scenario1~900", "scenario1~901"}
+    assert "pruned" in summary["tree"]
