@@ -27,6 +27,8 @@ from recon_env.vocabulary import FLAGS
 
 MAX_RANGE = 2.0e6
 PI = math.pi
+TWO_PI = 2.0 * math.pi
+OBS_FLOATS = 18  # own 6, waypoint, search_area, home 2 each, target 3, progress 3
 
 
 def observation_space(max_threats: int) -> spaces.Dict:
@@ -54,39 +56,88 @@ def observation_space(max_threats: int) -> spaces.Dict:
 
 
 def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np.ndarray | int]:
-    """Fill one blue aircraft's observation from a :class:`~recon_env.world.World`."""
+    """Fill one blue aircraft's observation from a :class:`~recon_env.world.World`.
+
+    Every float is computed in Python and converted in one ``np.array`` call; the Box fields
+    are views of that fresh buffer, so each call returns new arrays that share nothing with an
+    earlier observation.
+    """
     sc, s = world.scenario, blue.state
     e, n, hdg = s.east, s.north, s.heading
+    atan2, hypot = math.atan2, math.hypot
+    values: list[float] = []
+    add = values.append
 
-    def rel(te: float, tn: float) -> list[float]:
-        return [wrap_angle(bearing(e, n, te, tn) - hdg), min(distance(e, n, te, tn), MAX_RANGE)]
+    def add_rel(te: float, tn: float) -> None:
+        """Bearing relative to the heading (wrapped as wrap_angle does) and clipped range."""
+        de, dn = te - e, tn - n
+        add((atan2(de, dn) - hdg + PI) % TWO_PI - PI)
+        d = hypot(de, dn)
+        add(MAX_RANGE if MAX_RANGE < d else d)
 
+    # own: the clamps mirror min(max(x, lo), hi), NaN and signed zeros included
+    x = -MAX_RANGE if -MAX_RANGE > e else e
+    add(MAX_RANGE if MAX_RANGE < x else x)
+    x = -MAX_RANGE if -MAX_RANGE > n else n
+    add(MAX_RANGE if MAX_RANGE < x else x)
+    x = s.altitude
+    x = 0.0 if 0.0 > x else x
+    add(30000.0 if 30000.0 < x else x)
+    add((hdg + PI) % TWO_PI - PI)
+    x = s.speed
+    x = 0.0 if 0.0 > x else x
+    add(1000.0 if 1000.0 < x else x)
+    x = s.fuel_kg / sc.agent.fuel_kg
+    x = 0.0 if 0.0 > x else x
+    add(1.0 if 1.0 < x else x)
     wps = sc.route.waypoints
-    waypoint = rel(*wps[blue.waypoint][:2]) if blue.waypoint < len(wps) else [0.0, 0.0]
-    target = [*rel(*world.target), 1.0] if world.detected else [0.0, 0.0, 0.0]
-    rows = sorted((blue.ranges[i], i) for i, t in enumerate(world.threats)
-                  if not t.is_air or blue.ranges[i] <= warning_range)[:max_threats]
-    threats = np.zeros((max_threats, 5), dtype=np.float32)
-    for row, (_, i) in enumerate(rows):
-        t = world.threats[i]
-        threats[row] = (1.0, float(t.is_air), *rel(t.east, t.north), blue.levels[i])
-    sensor, comms = sc.sensor, sc.comms
+    if blue.waypoint < len(wps):
+        wp = wps[blue.waypoint]
+        add_rel(wp[0], wp[1])
+    else:
+        values += (0.0, 0.0)
+    area, home = sc.search_area, sc.home
+    add_rel(area.east, area.north)
+    add_rel(home.east, home.north)
+    if world.detected:
+        add_rel(*world.target)
+        add(1.0)
+    else:
+        values += (0.0, 0.0, 0.0)
+    if world.classified:
+        add(1.0)
+    else:
+        x = sc.sensor.dwell_s
+        x = blue.dwell_s / (1e-9 if 1e-9 > x else x)
+        add(1.0 if 1.0 < x else x)
+    if world.reported:
+        add(1.0)
+    else:
+        x = sc.comms.transmit_s
+        x = blue.transmit_s / (1e-9 if 1e-9 > x else x)
+        add(1.0 if 1.0 < x else x)
+    x = world.time / sc.limits.time_limit_s
+    add(1.0 if 1.0 < x else x)
+    ranges, levels, threats = blue.ranges, blue.levels, world.threats
+    rows = sorted((ranges[i], i) for i, t in enumerate(threats)
+                  if not t.is_air or ranges[i] <= warning_range)
+    for _, i in rows[:max_threats]:
+        t = threats[i]
+        values += (1.0, 1.0 if t.is_air else 0.0)
+        add_rel(t.east, t.north)
+        add(levels[i])
+    values += (0.0,) * (OBS_FLOATS + 5 * max_threats - len(values))
+    buf = np.fromiter(values, np.float32, len(values))
     return {
-        "own": np.array([min(max(e, -MAX_RANGE), MAX_RANGE), min(max(n, -MAX_RANGE), MAX_RANGE),
-                         min(max(s.altitude, 0.0), 30000.0), wrap_angle(hdg),
-                         min(max(s.speed, 0.0), 1000.0),
-                         min(max(s.fuel_kg / sc.agent.fuel_kg, 0.0), 1.0)], dtype=np.float32),
+        "own": buf[0:6],
         "flags": blue.flags.copy(),
         "threat_level": blue.threat_level,
-        "waypoint": np.array(waypoint, dtype=np.float32),
-        "search_area": np.array(rel(sc.search_area.east, sc.search_area.north), np.float32),
-        "home": np.array(rel(sc.home.east, sc.home.north), dtype=np.float32),
-        "target": np.array(target, dtype=np.float32),
-        "progress": np.array([
-            1.0 if world.classified else min(blue.dwell_s / max(sensor.dwell_s, 1e-9), 1.0),
-            1.0 if world.reported else min(blue.transmit_s / max(comms.transmit_s, 1e-9), 1.0),
-            min(world.time / sc.limits.time_limit_s, 1.0)], dtype=np.float32),
-        "threats": threats,
+        "waypoint": buf[6:8],
+        "search_area": buf[8:10],
+        "home": buf[10:12],
+        "target": buf[12:15],
+        "progress": buf[15:18],
+        "threats": buf[18:].reshape(max_threats, 5),
     }
 
 
