@@ -3,8 +3,8 @@
 Heading, altitude and speed follow their setpoints through first-order laws limited by the
 envelope (turn rate at the bank limit, climb and descent rates, acceleration); fuel burn grows
 with speed and climb. Integration is explicit at ``physics_hz`` inside :meth:`advance`. It is
-plain Python on floats: one substep costs about a microsecond, far less than numpy's per-call
-overhead on 3-vectors, which is why it is not vectorised.
+plain Python on local floats: one substep costs about half a microsecond, far less than numpy's
+per-call overhead on 3-vectors, which is why it is not vectorised.
 """
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ from recon_env.flight.base import AircraftState, Setpoint, StartState
 from recon_env.geometry import wrap_angle
 
 G = 9.80665
+PI = math.pi
+TWO_PI = 2.0 * math.pi
 
 
 @dataclass(frozen=True)
@@ -74,23 +76,44 @@ class KinematicFlightModel:
         east, north, alt, hdg, v, fuel = s.east, s.north, s.altitude, s.heading, s.speed, s.fuel_kg
         v_cmd = min(max(setpoint.speed, env.min_speed), env.max_speed)
         burn_k = (env.burn_at_ref_kg_s - env.burn_idle_kg_s) / env.burn_ref_speed ** 2
-        tan_bank = math.tan(env.max_bank)
+        # The loop is the hot path: locals only, and each min(max(x, lo), hi) is written as the
+        # two conditionals it means (same result for NaN and signed zeros), so the arithmetic
+        # is the same operations in the same order as the plain formulas.
+        g_tan_bank = G * math.tan(env.max_bank)
+        sp_heading, sp_altitude = setpoint.heading, setpoint.altitude
+        k_heading, k_altitude, k_speed = env.heading_gain, env.altitude_gain, env.speed_gain
+        min_climb, max_climb = -env.max_descent_rate, env.max_climb_rate
+        min_accel, max_accel = -env.max_decel, env.max_accel
+        burn_idle, burn_climb = env.burn_idle_kg_s, env.burn_per_climb_kg_s_per_mps
+        sin, cos, sqrt = math.sin, math.cos, math.sqrt
         turn, climb = 0.0, 0.0
         for _ in range(steps):
-            max_turn = G * tan_bank / v
-            turn = min(max(env.heading_gain * wrap_angle(setpoint.heading - hdg), -max_turn),
-                       max_turn)
-            climb = min(max(env.altitude_gain * (setpoint.altitude - alt),
-                            -env.max_descent_rate), env.max_climb_rate)
-            accel = min(max(env.speed_gain * (v_cmd - v), -env.max_decel), env.max_accel)
-            hdg = wrap_angle(hdg + turn * dt)
-            ground = math.sqrt(max(v * v - climb * climb, 0.0))
-            east += ground * math.sin(hdg) * dt
-            north += ground * math.cos(hdg) * dt
+            max_turn = g_tan_bank / v
+            turn = k_heading * ((sp_heading - hdg + PI) % TWO_PI - PI)
+            if -max_turn > turn:
+                turn = -max_turn
+            if max_turn < turn:
+                turn = max_turn
+            climb = k_altitude * (sp_altitude - alt)
+            if min_climb > climb:
+                climb = min_climb
+            if max_climb < climb:
+                climb = max_climb
+            accel = k_speed * (v_cmd - v)
+            if min_accel > accel:
+                accel = min_accel
+            if max_accel < accel:
+                accel = max_accel
+            hdg = (hdg + turn * dt + PI) % TWO_PI - PI
+            ground = v * v - climb * climb
+            if 0.0 > ground:
+                ground = 0.0
+            ground = sqrt(ground)
+            east += ground * sin(hdg) * dt
+            north += ground * cos(hdg) * dt
             alt += climb * dt
             v += accel * dt
-            fuel -= (env.burn_idle_kg_s + burn_k * v * v
-                     + env.burn_per_climb_kg_s_per_mps * max(climb, 0.0)) * dt
+            fuel -= (burn_idle + burn_k * v * v + burn_climb * (0.0 if 0.0 > climb else climb)) * dt
         if fuel <= 0.0:
             fuel, self.fault = 0.0, "fuel_out"
         if alt <= 0.0:
