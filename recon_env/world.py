@@ -22,7 +22,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from recon_env.flight import FlightModel, Setpoint, StartState, make_flight_model
-from recon_env.geometry import bearing, distance, wrap_angle
+from recon_env.geometry import TWO_PI
 from recon_env.guidance import GUIDANCE
 from recon_env.scenario import Agent, Scenario
 from recon_env.threats import EnemyAircraft, GroundSite, Threat, kills
@@ -138,21 +138,29 @@ class World:
         """
         if self.outcome is not None:
             raise RuntimeError("step() after the episode ended; call reset()")
-        lim = self.scenario.limits
+        lim, dt = self.scenario.limits, self.dt
         active = [(b, c) for b, c in zip(self.blues, commands, strict=True) if b.active]
         for b, (manoeuvre, sensor, _, setpoint) in active:
             sp = setpoint if setpoint is not None else GUIDANCE[manoeuvre](self, b)
-            sp = Setpoint(wrap_angle(sp.heading),
-                          min(max(sp.altitude, lim.min_altitude), lim.max_altitude),
-                          min(max(sp.speed, lim.min_speed), lim.max_speed))
-            e0, n0 = b.state.east, b.state.north
-            b.state = b.flight.advance(sp, self.dt)
-            b.distance_flown += distance(e0, n0, b.state.east, b.state.north)
+            # min(max(x, lo), hi) spelt as its two conditionals (same result, NaN included)
+            alt, lo, hi = sp.altitude, lim.min_altitude, lim.max_altitude
+            alt = lo if lo > alt else alt
+            alt = hi if hi < alt else alt
+            speed, lo, hi = sp.speed, lim.min_speed, lim.max_speed
+            speed = lo if lo > speed else speed
+            speed = hi if hi < speed else speed
+            s = b.state
+            e0, n0 = s.east, s.north
+            s = b.state = b.flight.advance(
+                Setpoint((sp.heading + math.pi) % TWO_PI - math.pi, alt, speed), dt)
+            b.distance_flown += math.hypot(s.east - e0, s.north - n0)
             b.sensor_narrow = sensor == 1
-        self.time += self.dt
-        for t in self.air:
-            mode = (red_commands or {}).get(t.name, 0)
-            t.move(self.dt, mode, self._chase(t) if mode == 1 else None)
+        self.time += dt
+        if self.air:
+            reds = red_commands or {}
+            for t in self.air:
+                mode = reds.get(t.name, 0)
+                t.move(dt, mode, self._chase(t) if mode == 1 else None)
         for b, command in active:
             self._mission(b, command[2] == 1)
         for b, _ in active:
@@ -171,23 +179,27 @@ class World:
     def _mission(self, b: Blue, transmit: bool) -> None:
         """Faults, waypoints, sensor and comms of one aircraft."""
         sc, s, dt = self.scenario, b.state, self.dt
-        if b.flight.fault is not None or not all(map(math.isfinite, (s.east, s.north,
-                                                                       s.altitude))):
+        e, n = s.east, s.north
+        isfinite = math.isfinite
+        if b.flight.fault is not None or not (isfinite(e) and isfinite(n)
+                                              and isfinite(s.altitude)):
             b.outcome = b.flight.fault or "nan_state"
             return
         self._advance_waypoints(b)
-        d_target = distance(s.east, s.north, *self.target)
-        off = abs(wrap_angle(bearing(s.east, s.north, *self.target) - s.heading))
-        in_fov = off <= sc.sensor.field_of_view / 2.0
-        if not b.sensor_narrow and not self.detected and in_fov and \
-                d_target <= sc.sensor.detect_range:
-            self.detected = True
-        if self.detected and not self.classified and in_fov and \
-                d_target <= sc.sensor.classify_range:
-            b.dwell_s += dt if b.sensor_narrow else dt * sc.sensor.wide_dwell_rate
-            self.classified = b.dwell_s >= sc.sensor.dwell_s
-        d_home = distance(s.east, s.north, sc.home.east, sc.home.north)
-        if transmit and self.classified and not self.reported and d_home <= sc.comms.range:
+        if not self.classified:
+            sensor = sc.sensor
+            de, dn = self.target[0] - e, self.target[1] - n
+            d_target = math.hypot(de, dn)
+            off = abs((math.atan2(de, dn) - s.heading + math.pi) % TWO_PI - math.pi)
+            in_fov = off <= sensor.field_of_view / 2.0
+            if not b.sensor_narrow and not self.detected and in_fov and \
+                    d_target <= sensor.detect_range:
+                self.detected = True
+            if self.detected and in_fov and d_target <= sensor.classify_range:
+                b.dwell_s += dt if b.sensor_narrow else dt * sensor.wide_dwell_rate
+                self.classified = b.dwell_s >= sensor.dwell_s
+        if transmit and self.classified and not self.reported and \
+                math.hypot(sc.home.east - e, sc.home.north - n) <= sc.comms.range:
             b.transmit_s += dt
             self.reported = b.transmit_s >= sc.comms.transmit_s
 
@@ -197,14 +209,16 @@ class World:
         self._sense(b)
         if b.threat_level:
             b.exposure_s[b.threat_level - 1] += dt
-        for i, t in enumerate(self.threats):
-            if b.levels[i] >= 3:
-                b.engaged_s[i] += dt
-                if kills(t.kill, b.engaged_s[i], dt, self.rng):
-                    b.outcome, b.killed_by = "shot_down", t.name
-                    return
+        if b.threat_level >= 3:  # some threat engages: each one that does may kill
+            levels, engaged = b.levels, b.engaged_s
+            for i, t in enumerate(self.threats):
+                if levels[i] >= 3:
+                    engaged[i] += dt
+                    if kills(t.kill, engaged[i], dt, self.rng):
+                        b.outcome, b.killed_by = "shot_down", t.name
+                        return
         s = b.state
-        if self.reported and distance(s.east, s.north, sc.home.east, sc.home.north) <= \
+        if self.reported and math.hypot(sc.home.east - s.east, sc.home.north - s.north) <= \
                 sc.home.radius:
             b.returned, b.outcome = True, "returned"
             w = sc.score
@@ -223,37 +237,45 @@ class World:
         """Inside the capture radius, or close and already abeam or behind (no endless circling
         round a point inside the turn radius)."""
         s, radius = b.state, self.scenario.route.capture_radius
-        d = distance(s.east, s.north, e, n)
-        return d <= radius or (d <= 2.5 * radius and abs(wrap_angle(
-            bearing(s.east, s.north, e, n) - s.heading)) > math.pi / 2)
+        de, dn = e - s.east, n - s.north
+        d = math.hypot(de, dn)
+        return d <= radius or (d <= 2.5 * radius and abs(
+            (math.atan2(de, dn) - s.heading + math.pi) % TWO_PI - math.pi) > math.pi / 2)
 
     def _advance_waypoints(self, b: Blue) -> None:
         wps = self.scenario.route.waypoints
-        if b.waypoint < len(wps) and self._passed(b, *wps[b.waypoint][:2]):
-            b.waypoint += 1
+        if b.waypoint < len(wps):
+            wp = wps[b.waypoint]
+            if self._passed(b, wp[0], wp[1]):
+                b.waypoint += 1
         if b.search_index >= 0 and self._passed(b, *self.search_points[b.search_index]):
             b.search_index = (b.search_index + 1) % len(self.search_points)
 
     def _sense(self, b: Blue) -> None:
         """Threat levels on one aircraft and its condition flags from the current geometry."""
         sc, s = self.scenario, b.state
+        e, n, alt = s.east, s.north, s.altitude
+        levels, ranges, nears = b.levels, b.ranges, b.near
         level, near_air, near_zone = 0, False, False
         for i, t in enumerate(self.threats):
-            lv, b.ranges[i], near = t.assess(s.east, s.north, s.altitude)
-            b.levels[i], b.near[i] = lv, near
-            level = max(level, lv)
+            lv, ranges[i], near = t.assess(e, n, alt)
+            levels[i], nears[i] = lv, near
+            if lv > level:
+                level = lv
             if near:
-                near_air |= t.is_air
-                near_zone |= not t.is_air
+                if t.is_air:
+                    near_air = True
+                else:
+                    near_zone = True
         b.threat_level = level
-        d_home = distance(s.east, s.north, sc.home.east, sc.home.north)
-        area, lim = sc.search_area, sc.limits
+        home, area, lim = sc.home, sc.search_area, sc.limits
+        d_home = math.hypot(home.east - e, home.north - n)
         bingo = (d_home / b.spec.cruise_speed * lim.cruise_burn_kg_s * lim.bingo_margin
                  + lim.reserve_fuel_kg)
         b.flags[:] = (self.detected, self.classified, self.reported,
                       b.waypoint >= len(sc.route.waypoints),
-                      distance(s.east, s.north, area.east, area.north) <= area.radius,
-                      d_home <= sc.home.radius, d_home <= sc.comms.range,
+                      math.hypot(area.east - e, area.north - n) <= area.radius,
+                      d_home <= home.radius, d_home <= sc.comms.range,
                       level >= 1, level >= 2, level >= 3, near_air, near_zone, s.fuel_kg < bingo)
 
     def _chase(self, t: EnemyAircraft) -> tuple[float, float] | None:
@@ -270,13 +292,14 @@ class World:
         total = w.detected * self.detected + w.classified * self.classified \
             + w.reported * self.reported
         n = len(self.blues)
+        l1, l2, l3 = w.exposure_level_weights
         for b in self.blues:
             total += w.returned * b.returned / n
             if b.returned:
                 total += b.bonus[0] / n
                 total += b.bonus[1] / n
-            weighted = sum(lw * t for lw, t in zip(w.exposure_level_weights, b.exposure_s,
-                                                    strict=True))
+            e1, e2, e3 = b.exposure_s
+            weighted = 0 + l1 * e1 + l2 * e2 + l3 * e3  # the order and start of sum()
             total -= w.exposure * (1.0 - math.exp(-weighted / w.exposure_scale_s)) / n
         return total
 
