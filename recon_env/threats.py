@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from recon_env.geometry import bearing, distance, wrap_angle
+from recon_env.geometry import TWO_PI, bearing
 from recon_env.scenario import AirThreat, GroundThreat, KillModel
 
 
@@ -56,7 +56,7 @@ class GroundSite(Threat):
 
     def assess(self, east: float, north: float, altitude: float) -> tuple[int, float, bool]:
         s = self.spec
-        d = distance(self.east, self.north, east, north)
+        d = math.hypot(east - self.east, north - self.north)
         level = (3 if d <= s.engagement_radius else 2 if d <= s.tracking_radius
                  else 1 if d <= s.detection_radius else 0)
         return level, d, d <= 1.25 * s.tracking_radius
@@ -89,6 +89,7 @@ class EnemyAircraft(Threat):
     def move(self, dt: float, mode: int = 0, chase: tuple[float, float] | None = None) -> None:
         """Fly one step: patrol (0), intercept ``chase`` (1; patrol when None), return to the
         first route point (2) or hold course (3)."""
+        east, north, heading, speed = self.east, self.north, self.heading, self.spec.speed
         if mode == 1 and chase is not None:
             goal: tuple[float, float] | None = chase
         elif mode == 2:
@@ -97,22 +98,28 @@ class EnemyAircraft(Threat):
             goal = None
         else:
             te, tn = self.route[self.index]
-            if distance(self.east, self.north, te, tn) < self.spec.speed * dt * 2.0:
+            if math.hypot(te - east, tn - north) < speed * dt * 2.0:
                 self.index = (self.index + 1) % len(self.route)
             goal = self.route[self.index]
         if goal is not None:
-            err = wrap_angle(bearing(self.east, self.north, *goal) - self.heading)
+            # wrap_angle and min(max(err, -limit), limit), written out (same operations)
+            err = (math.atan2(goal[0] - east, goal[1] - north) - heading + math.pi) % TWO_PI \
+                - math.pi
             limit = self.MAX_TURN_RATE * dt
-            self.heading = wrap_angle(self.heading + min(max(err, -limit), limit))
-        step = self.spec.speed * dt
-        self.east += step * math.sin(self.heading)
-        self.north += step * math.cos(self.heading)
+            if -limit > err:
+                err = -limit
+            if limit < err:
+                err = limit
+            heading = self.heading = (heading + err + math.pi) % TWO_PI - math.pi
+        step = speed * dt
+        self.east = east + step * math.sin(heading)
+        self.north = north + step * math.cos(heading)
 
     def assess(self, east: float, north: float, altitude: float) -> tuple[int, float, bool]:
         s = self.spec
-        horizontal = distance(self.east, self.north, east, north)
-        d = math.hypot(horizontal, altitude - self.altitude)
-        off = abs(wrap_angle(bearing(self.east, self.north, east, north) - self.heading))
+        de, dn = east - self.east, north - self.north
+        d = math.hypot(math.hypot(de, dn), altitude - self.altitude)
+        off = abs((math.atan2(de, dn) - self.heading + math.pi) % TWO_PI - math.pi)
         in_cone = off <= s.radar_cone / 2.0
         level = (0 if not in_cone else 3 if d <= s.weapon_range
                  else 2 if d <= s.track_range else 1 if d <= s.radar_range else 0)
