@@ -58,74 +58,63 @@ def observation_space(max_threats: int) -> spaces.Dict:
 def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np.ndarray | int]:
     """Fill one blue aircraft's observation from a :class:`~recon_env.world.World`.
 
-    Every float is computed in Python and converted in one ``np.array`` call; the Box fields
+    Every float is computed in Python and converted in one ``np.fromiter`` call; the Box fields
     are views of that fresh buffer, so each call returns new arrays that share nothing with an
     earlier observation.
     """
     sc, s = world.scenario, blue.state
     e, n, hdg = s.east, s.north, s.heading
-    atan2, hypot = math.atan2, math.hypot
-    values: list[float] = []
-    add = values.append
-
-    def add_rel(te: float, tn: float) -> None:
-        """Bearing relative to the heading (wrapped as wrap_angle does) and clipped range."""
-        de, dn = te - e, tn - n
-        add((atan2(de, dn) - hdg + PI) % TWO_PI - PI)
-        d = hypot(de, dn)
-        add(MAX_RANGE if MAX_RANGE < d else d)
-
     # own: the clamps mirror min(max(x, lo), hi), NaN and signed zeros included
-    x = -MAX_RANGE if -MAX_RANGE > e else e
-    add(MAX_RANGE if MAX_RANGE < x else x)
-    x = -MAX_RANGE if -MAX_RANGE > n else n
-    add(MAX_RANGE if MAX_RANGE < x else x)
-    x = s.altitude
-    x = 0.0 if 0.0 > x else x
-    add(30000.0 if 30000.0 < x else x)
-    add((hdg + PI) % TWO_PI - PI)
-    x = s.speed
-    x = 0.0 if 0.0 > x else x
-    add(1000.0 if 1000.0 < x else x)
-    x = s.fuel_kg / sc.agent.fuel_kg
-    x = 0.0 if 0.0 > x else x
-    add(1.0 if 1.0 < x else x)
-    wps = sc.route.waypoints
+    east = -MAX_RANGE if -MAX_RANGE > e else e
+    north = -MAX_RANGE if -MAX_RANGE > n else n
+    alt = s.altitude
+    alt = 0.0 if 0.0 > alt else alt
+    speed = s.speed
+    speed = 0.0 if 0.0 > speed else speed
+    fuel = s.fuel_kg / sc.agent.fuel_kg
+    fuel = 0.0 if 0.0 > fuel else fuel
+    if world.classified:
+        dwell = 1.0
+    else:
+        dwell = sc.sensor.dwell_s
+        dwell = blue.dwell_s / (1e-9 if 1e-9 > dwell else dwell)
+        dwell = 1.0 if 1.0 < dwell else dwell
+    if world.reported:
+        transmit = 1.0
+    else:
+        transmit = sc.comms.transmit_s
+        transmit = blue.transmit_s / (1e-9 if 1e-9 > transmit else transmit)
+        transmit = 1.0 if 1.0 < transmit else transmit
+    elapsed = world.time / sc.limits.time_limit_s
+    values = [MAX_RANGE if MAX_RANGE < east else east, MAX_RANGE if MAX_RANGE < north else north,
+              30000.0 if 30000.0 < alt else alt, (hdg + PI) % TWO_PI - PI,
+              1000.0 if 1000.0 < speed else speed, 1.0 if 1.0 < fuel else fuel,
+              0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+              dwell, transmit, 1.0 if 1.0 < elapsed else elapsed]
+    # the points whose bearing (relative to the heading) and range fill values[slot:slot + 2]
+    area, home, wps = sc.search_area, sc.home, sc.route.waypoints
+    points = [(8, area.east, area.north), (10, home.east, home.north)]
     if blue.waypoint < len(wps):
         wp = wps[blue.waypoint]
-        add_rel(wp[0], wp[1])
-    else:
-        values += (0.0, 0.0)
-    area, home = sc.search_area, sc.home
-    add_rel(area.east, area.north)
-    add_rel(home.east, home.north)
+        points.append((6, wp[0], wp[1]))
     if world.detected:
-        add_rel(*world.target)
-        add(1.0)
-    else:
-        values += (0.0, 0.0, 0.0)
-    if world.classified:
-        add(1.0)
-    else:
-        x = sc.sensor.dwell_s
-        x = blue.dwell_s / (1e-9 if 1e-9 > x else x)
-        add(1.0 if 1.0 < x else x)
-    if world.reported:
-        add(1.0)
-    else:
-        x = sc.comms.transmit_s
-        x = blue.transmit_s / (1e-9 if 1e-9 > x else x)
-        add(1.0 if 1.0 < x else x)
-    x = world.time / sc.limits.time_limit_s
-    add(1.0 if 1.0 < x else x)
+        points.append((12, *world.target))
+        values[14] = 1.0
     ranges, levels, threats = blue.ranges, blue.levels, world.threats
     rows = sorted((ranges[i], i) for i, t in enumerate(threats)
                   if not t.is_air or ranges[i] <= warning_range)
+    slot = OBS_FLOATS + 2
     for _, i in rows[:max_threats]:
         t = threats[i]
-        values += (1.0, 1.0 if t.is_air else 0.0)
-        add_rel(t.east, t.north)
-        add(levels[i])
+        values += (1.0, 1.0 if t.is_air else 0.0, 0.0, 0.0, levels[i])
+        points.append((slot, t.east, t.north))
+        slot += 5
+    atan2, hypot = math.atan2, math.hypot
+    for slot, te, tn in points:
+        de, dn = te - e, tn - n
+        values[slot] = (atan2(de, dn) - hdg + PI) % TWO_PI - PI  # as wrap_angle does
+        d = hypot(de, dn)
+        values[slot + 1] = MAX_RANGE if MAX_RANGE < d else d
     values += (0.0,) * (OBS_FLOATS + 5 * max_threats - len(values))
     buf = np.fromiter(values, np.float32, len(values))
     return {
