@@ -111,7 +111,9 @@ def avoid_threat_zone(w: World, b: Blue) -> Setpoint:
         return Setpoint(to_goal, level(b), b.spec.cruise_speed)  # the goal lies away: go
     push = min(max(1.5 * (ring - b.ranges[i]) / ring, 0.0), math.pi / 2)
     left, right = outward - math.pi / 2 + push, outward + math.pi / 2 - push
-    heading = min((left, right), key=lambda h: abs(wrap_angle(h - to_goal)))
+    # the side nearer the goal; left on a tie (as min((left, right), key=...) picks)
+    heading = right if abs(wrap_angle(right - to_goal)) < abs(wrap_angle(left - to_goal)) \
+        else left
     return Setpoint(heading, level(b), b.spec.cruise_speed)
 
 

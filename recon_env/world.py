@@ -139,7 +139,8 @@ class World:
         if self.outcome is not None:
             raise RuntimeError("step() after the episode ended; call reset()")
         lim, dt = self.scenario.limits, self.dt
-        active = [(b, c) for b, c in zip(self.blues, commands, strict=True) if b.active]
+        active = [(b, c) for b, c in zip(self.blues, commands, strict=True)
+                  if b.outcome is None]
         for b, (manoeuvre, sensor, _, setpoint) in active:
             sp = setpoint if setpoint is not None else GUIDANCE[manoeuvre](self, b)
             # min(max(x, lo), hi) spelt as its two conditionals (same result, NaN included)
@@ -164,13 +165,16 @@ class World:
         for b, command in active:
             self._mission(b, command[2] == 1)
         for b, _ in active:
-            if b.active:
+            if b.outcome is None:
                 self._threats(b)
         if self.time >= lim.time_limit_s - 1e-9:
             for b in self.blues:
-                if b.active:
+                if b.outcome is None:
                     b.outcome = "timeout"
-        if not any(b.active for b in self.blues):
+        for b in self.blues:
+            if b.outcome is None:
+                break
+        else:  # no aircraft flies on
             self.outcome = self._team_outcome(active)
         previous, self.score = self.score, self._score()
         return self.score - previous
