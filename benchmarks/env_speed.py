@@ -1,21 +1,28 @@
 """Speed of the kinematic Recon-v0: simulated seconds per wall second and per-step cost.
 
-    python benchmarks/env_speed.py [--episodes N] [--scenario scenario3]
+    python benchmarks/env_speed.py [--episodes N] [--scenario scenario3] [--parts]
 
 Runs a random policy at the default decision rate, and, side by side in the same run, the bare
 World (no Gymnasium observation building) so the cost of the env layer is visible as a ratio.
 Target (issue 2): at least 2,000 simulated seconds per wall second on scenario3.
+``--parts`` adds a breakdown of one env step: the median cost per call of the flight model's
+``advance``, the rest of ``World.step`` and the observation, timed by wrappers in a third run
+(medians, so that other load on a shared machine disturbs them little).
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
+from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
 
 import recon_env
+import recon_env.env
+from recon_env.flight.kinematic import KinematicFlightModel
 from recon_env.world import World
 
 
@@ -55,10 +62,37 @@ def run_world(scenario: str, episodes: int) -> tuple[float, int, float]:
     return sim, steps, time.perf_counter() - start
 
 
+def _timed(f: Callable, samples: list[int]) -> Callable:
+    def wrapper(*args, **kwargs):
+        t = time.perf_counter_ns()
+        result = f(*args, **kwargs)
+        samples.append(time.perf_counter_ns() - t)
+        return result
+    return wrapper
+
+
+def parts(scenario: str, episodes: int) -> dict[str, float]:
+    """Median us per call of env.step and its parts (wrappers cost ~0.1 us each)."""
+    samples: dict[str, list[int]] = {k: [] for k in ("step", "world", "advance", "observe")}
+    originals = (recon_env.env.ReconEnv.step, World.step, KinematicFlightModel.advance,
+                 recon_env.env.observe)
+    recon_env.env.ReconEnv.step = _timed(originals[0], samples["step"])
+    World.step = _timed(originals[1], samples["world"])
+    KinematicFlightModel.advance = _timed(originals[2], samples["advance"])
+    recon_env.env.observe = _timed(originals[3], samples["observe"])
+    try:
+        run_env(scenario, episodes)
+    finally:
+        (recon_env.env.ReconEnv.step, World.step, KinematicFlightModel.advance,
+         recon_env.env.observe) = originals
+    return {k: statistics.median(v) / 1e3 for k, v in samples.items()}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=30)
     ap.add_argument("--scenario", default="scenario3")
+    ap.add_argument("--parts", action="store_true", help="add a per-part breakdown of a step")
     args = ap.parse_args()
     results = {"Recon-v0 (env)": run_env(args.scenario, args.episodes),
                "World only": run_world(args.scenario, args.episodes)}
@@ -70,6 +104,12 @@ def main() -> None:
     (s1, n1, w1), (s2, n2, w2) = results.values()
     print(f"  env / world speed ratio: {(s1 / w1) / (s2 / w2):.2f}   (target: env >= 2,000 "
           f"sim s per wall s: {'met' if s1 / w1 >= 2000 else 'NOT met'})")
+    if args.parts:
+        p = parts(args.scenario, args.episodes)
+        print(f"  one env step, median us per call: env.step {p['step']:.1f} = flight advance "
+              f"{p['advance']:.1f} + rest of World.step {p['world'] - p['advance']:.1f} + "
+              f"observation {p['observe']:.1f} + env layer "
+              f"{p['step'] - p['world'] - p['observe']:.1f}")
 
 
 if __name__ == "__main__":
