@@ -101,8 +101,8 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         points.append((12, *world.target))
         values[14] = 1.0
     ranges, levels, threats = blue.ranges, blue.levels, world.threats
-    rows = sorted((ranges[i], i) for i, t in enumerate(threats)
-                  if not t.is_air or ranges[i] <= warning_range)
+    rows = sorted([(ranges[i], i) for i, t in enumerate(threats)
+                   if not t.is_air or ranges[i] <= warning_range])
     slot = OBS_FLOATS + 2
     for _, i in rows[:max_threats]:
         t = threats[i]
