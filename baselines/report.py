@@ -209,13 +209,14 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
         f"{', '.join(exp.flight_models)}.", "",
         "## Evolution", "",
         f"![per-generation progress]({plot.name})", "",
-        "| run | best fitness (training seeds) | first success (generation) | gen 0 had a success "
-        "| nodes as evolved | depth |", "|---|---|---|---|---|---|",
+        "| run | best fitness | picked on | first success (generation) | gen 0 had a success "
+        "| nodes as evolved | depth |", "|---|---|---|---|---|---|---|",
     ]
     for run, s in zip(runs, summaries, strict=True):
         extra = s.get("best_extra", {})
         first = s.get("first_success_generation")
-        lines.append(f"| {run.name} | {s['best_fitness']:.3f} | {first} | "
+        lines.append(f"| {run.name} | {s['best_fitness']:.3f} | "
+                     f"{s.get('selected_on', 'training')} | {first} | "
                      f"{'yes' if first == 0 else 'no'} | {extra.get('complexity')} | "
                      f"{extra.get('depth')} |")
     lines += ["", f"{found} of {len(runs)} runs found a successful tree that was not in "

@@ -92,7 +92,8 @@ class EvaluationSection:
     Validation (``validation_episodes > 0``): at the end of the run the best phenotype of every
     generation and the ``validation_top`` best of the last population are evaluated on seeds
     ``validation_seed + k``; the best of them on those seeds is the run's result (a rotating,
-    noisy training fitness is a poor judge of the final pick).
+    noisy training fitness is a poor judge of the final pick). ``validation_rule = "one_se"``
+    takes the simplest candidate within one standard error of that best instead.
     """
 
     episodes: int = 0
@@ -105,6 +106,7 @@ class EvaluationSection:
     validation_episodes: int = 0
     validation_seed: int = 900
     validation_top: int = 10
+    validation_rule: str = "best"  # or "one_se": the simplest within one standard error
 
     def last_seed(self, generations: int) -> int:
         """The highest seed a run of ``generations`` generations trains on."""
@@ -280,6 +282,7 @@ def validate(cfg: RunConfig) -> RunConfig:
     _check(e.validation_episodes >= 0, p, "[evaluation] validation_episodes", ">= 0",
            e.validation_episodes)
     _check(e.validation_top >= 1, p, "[evaluation] validation_top", ">= 1", e.validation_top)
+    _one_of(p, "[evaluation] validation_rule", e.validation_rule, ("best", "one_se"))
     return cfg
 
 

@@ -15,6 +15,7 @@ parents up to ``max_retries`` times, then kept as invalid (worst fitness); the d
 from __future__ import annotations
 
 import math
+import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -281,8 +282,10 @@ class Evolution:
 
         Candidates: every generation's champion and the ``validation_top`` best of the last
         population, one per phenotype. Each is evaluated on the validation seeds; the best of
-        them there becomes ``state.best`` (carrying its validation fitness). Returns the
-        candidates with their validation fitness, best first (empty without validation).
+        them there (``validation_rule = "best"``), or the simplest within one standard error of
+        that best (``"one_se"``), becomes ``state.best`` (carrying its validation fitness).
+        Returns the candidates with their validation fitness, the pick first (empty without
+        validation).
         """
         state, e = self.state, self.config.evaluation
         seeds, tie_break = e.validation_seeds(), self.config.selection.tie_break
@@ -304,8 +307,23 @@ class Evolution:
                    for ind, fit in zip(candidates.values(), fits, strict=True)]
         order = rank_order([i.fitness for i in checked], tie_break)
         checked = [checked[i] for i in order]
+        if e.validation_rule == "one_se":
+            checked = _simplest_within_one_se(checked, tie_break)
         state.best = checked[0]
         return checked
+
+
+def _simplest_within_one_se(ranked: list[Individual], tie_break: tuple[str, ...]
+                            ) -> list[Individual]:
+    """Breiman's one-standard-error rule: the simplest candidate (by the tie-breaks) whose
+    value lies within one standard error of the best's moves to the front. The standard error
+    comes from the best's per-episode scores (``extra["episodes"][k]["score"]``); none: 0."""
+    best = ranked[0].fitness
+    scores = [ep["score"] for ep in best.extra.get("episodes", ())]
+    se = statistics.stdev(scores) / math.sqrt(len(scores)) if len(scores) > 1 else 0.0
+    near = [i for i in ranked if i.fitness.value >= best.value - se]
+    pick = min(near, key=lambda i: tuple(i.fitness.get(name) for name in tie_break))
+    return [pick, *(i for i in ranked if i is not pick)]
 
 
 def _better(a: Fitness, b: Fitness, tie_break: tuple[str, ...]) -> bool:

@@ -195,3 +195,32 @@ def test_without_validation_the_training_best_stands():
     best = state.best
     assert evolution.validate() == [] and state.best is best
     assert all(s == (0,) for _, s in fit.calls)
+
+
+class NoisyValidation:
+    """Validation value = 10 + len/1000 (longer is better) with per-episode scores spread by
+    +/- 3: every candidate lies within one standard error of the best, so "best" picks the
+    longest and "one_se" the shortest."""
+
+    def __init__(self):
+        self.ant = SantaFeFitness()
+
+    def __call__(self, phenotype, seeds):
+        if seeds and seeds[0] >= 900:
+            value = 10.0 + len(phenotype) / 1000.0
+            episodes = [{"score": value + d} for d in (-3.0, 3.0, -3.0, 3.0)]
+            return Fitness(value, {"episodes": episodes, "complexity": float(len(phenotype))})
+        return self.ant(phenotype, seeds)
+
+
+@pytest.mark.parametrize("rule", ["best", "one_se"])
+def test_one_se_rule_picks_the_simplest_candidate_near_the_best(rule):
+    evolution = Evolution(config(evaluation={"episodes": 1, "validation_episodes": 4,
+                                             "validation_rule": rule}), NoisyValidation())
+    evolution.run()
+    checked = evolution.validate()
+    lengths = [len(c.phenotype) for c in checked]
+    assert len(set(lengths)) > 1
+    assert lengths[0] == (min(lengths) if rule == "one_se" else max(lengths))
+    assert sorted(lengths[1:], reverse=True) == lengths[1:]  # the rest by value
+    assert evolution.state.best is checked[0]
