@@ -111,10 +111,11 @@ def run_dirs(exp: Experiment, reuse: bool, workers: int | None) -> list[Path]:
 
 
 def training_scenario(exp: Experiment) -> str:
-    from ge.config import load_config
+    """The scenario GE trains on (the first listed; a variant family names its scenario)."""
+    from ge.config import FAMILY, load_config
 
     scenarios = load_config(exp.ge_config).fitness.scenarios
-    return scenarios[0]
+    return scenarios[0].removesuffix(FAMILY)
 
 
 def read_history(run: Path) -> list[dict[str, Any]]:

@@ -26,6 +26,7 @@ from ge.operators import CROSSOVERS, MUTATIONS
 from ge.selection import TIE_BREAKS
 
 HELDOUT_SEED = 1000  # recon_env.variants' convention: variants from this seed up are held out
+FAMILY = "~*"  # a scenario name ending so stands for its variant family (seed k: variant k)
 
 PACKAGE_DIR = Path(__file__).parent
 
@@ -137,14 +138,13 @@ class RolloutSection:
 
     kind: str = "rollout"
     env_id: str = "Recon-v0"
-    scenarios: tuple[str, ...] = ("scenario1",)
+    scenarios: tuple[str, ...] = ("scenario1",)  # "NAME~*": seed k plays variant k of NAME
     flight_model: str = "kinematic"
     max_steps: int = 0  # 0: the env's own limit
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     refine_flight_model: str = "jsbsim"  # flight model of [evaluation] refine_top
     team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
-    variants: bool = False  # seed k plays variant k of each scenario ("scenario3~k")
 
 
 FITNESS_KINDS: dict[str, type] = {"santafe": SantaFeSection, "rollout": RolloutSection}
@@ -294,10 +294,11 @@ def _check_variant_seeds(cfg: RunConfig) -> None:
     if e.validation_episodes:
         _check(last < e.validation_seed, p, "[evaluation] validation_seed",
                f"above the last training seed ({last})", e.validation_seed)
-    if cfg.fitness.variants:
+    if any(s.endswith(FAMILY) for s in cfg.fitness.scenarios):
         top = e.validation_seed + e.validation_episodes - 1 if e.validation_episodes else last
         _check(top < HELDOUT_SEED, p, "[evaluation] seeds",
-               f"below {HELDOUT_SEED} with [fitness] variants (held-out variants start there); "
+               f"below {HELDOUT_SEED} with a variant family in [fitness] scenarios (held-out "
+               f"variants start there); "
                f"the highest seed used is", top)
 
 

@@ -9,10 +9,11 @@ per-episode details. The env is reached only through ``gymnasium.make(env_id, **
 env per scenario is built on first use and kept (warm) for every later evaluation in the same
 process, and dropped when the object is pickled into a worker.
 
-With ``variants=True`` an evaluation seed ``k`` plays scenario variant ``k`` of each listed
-scenario (``"scenario3~k"``, see :mod:`recon_env.variants`) with episode seed ``k``: rotating
-seeds then train on a new sample of a variant family every generation. Variant envs are kept
-in a small most-recently-used pool.
+A scenario listed as ``"NAME~*"`` stands for a family of variants: evaluation seed ``k`` plays
+variant ``k`` of NAME (``"NAME~k"``, see :mod:`recon_env.variants`) with episode seed ``k``, so
+rotating seeds train on a new sample of the family every generation (``["scenario3",
+"scenario3~*"]`` mixes the scenario itself and its variants). Variant envs are kept in a small
+most-recently-used pool.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from typing import Any
 import gymnasium
 
 import bt
-from ge.config import RolloutSection
+from ge.config import FAMILY, RolloutSection
 from ge.fitness import Fitness
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
@@ -41,7 +42,6 @@ class RolloutFitness:
         flight_model: str = "kinematic",
         max_steps: int = 0,
         env_kwargs: dict[str, Any] | None = None,
-        variants: bool = False,
     ) -> None:
         if not scenarios:
             raise ValueError("RolloutFitness needs at least one scenario")
@@ -50,7 +50,6 @@ class RolloutFitness:
         self.flight_model = flight_model
         self.max_steps = max_steps
         self.env_kwargs = dict(env_kwargs or {})
-        self.variants = variants
         self._envs: dict[str, gymnasium.Env] = {}
 
     @classmethod
@@ -59,9 +58,9 @@ class RolloutFitness:
         if section.team_prefix:
             return TeamRolloutFitness(section.env_id, section.scenarios, section.flight_model,
                                       section.env_kwargs, section.team_prefix,
-                                      section.others_tree, section.variants)
+                                      section.others_tree)
         return cls(section.env_id, section.scenarios, section.flight_model, section.max_steps,
-                   section.env_kwargs, section.variants)
+                   section.env_kwargs)
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
@@ -70,9 +69,8 @@ class RolloutFitness:
 
     def cases(self, seeds: tuple[int, ...]) -> list[tuple[str, int]]:
         """The (scenario, episode seed) pairs an evaluation on ``seeds`` plays."""
-        if self.variants:
-            return [(f"{s}~{k}", k) for s in self.scenarios for k in seeds or (0,)]
-        return [(s, k) for s in self.scenarios for k in seeds or (0,)]
+        return [(f"{s.removesuffix(FAMILY)}~{k}" if s.endswith(FAMILY) else s, k)
+                for s in self.scenarios for k in seeds or (0,)]
 
     def _warm(self, scenario: str) -> Any:
         """The kept env of ``scenario`` or None; variant envs beyond the pool are closed."""
@@ -99,7 +97,7 @@ class RolloutFitness:
     @property
     def vocabulary(self) -> Any:
         """The env's vocabulary (the names a tree may use)."""
-        return self.env(self.scenarios[0]).unwrapped.vocabulary
+        return self.env(self.cases((0,))[0][0]).unwrapped.vocabulary
 
     def play(self, tree: bt.Tree, scenario: Any, seed: int,
              trace: bt.Trace | None = None) -> tuple[dict[str, Any], int, float, bool]:
@@ -181,8 +179,8 @@ class TeamRolloutFitness(RolloutFitness):
     def __init__(self, env_id: str = "recon_env:parallel_env",
                  scenarios: Sequence[str] = ("scenario4",), flight_model: str = "kinematic",
                  env_kwargs: dict[str, Any] | None = None, team_prefix: str = "blue",
-                 others_tree: str = "patrol", variants: bool = False) -> None:
-        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs, variants)
+                 others_tree: str = "patrol") -> None:
+        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs)
         self.team_prefix, self.others_tree = team_prefix, others_tree
 
     def env(self, scenario: str) -> Any:
@@ -202,7 +200,7 @@ class TeamRolloutFitness(RolloutFitness):
 
     @property
     def vocabulary(self) -> Any:
-        env = self.env(self.scenarios[0])
+        env = self.env(self.cases((0,))[0][0])
         return env.vocabulary(self._team(env)[0])
 
     def episode(self, tree: bt.Tree, scenario: str, seed: int,

@@ -72,10 +72,11 @@ elitism = 4
         ({"fitness": {"kind": "rollout"}, "evaluation": {"episodes": 10, "seed": 895,
                                                          "validation_episodes": 5}},
          "[evaluation] validation_seed must be above the last training seed (904)"),
-        ({"fitness": {"kind": "rollout", "variants": True}, "run": {"generations": 100},
-          "evaluation": {"episodes": 10, "rotate_seeds": True}},
-         "[evaluation] seeds must be below 1000 with [fitness] variants"),
-        ({"fitness": {"kind": "rollout", "variants": True}, "evaluation": {
+        ({"fitness": {"kind": "rollout", "scenarios": ["scenario2~*"]}, "run": {
+            "generations": 100}, "evaluation": {"episodes": 10, "rotate_seeds": True}},
+         "[evaluation] seeds must be below 1000 with a variant family in [fitness] scenarios"),
+        ({"fitness": {"kind": "rollout", "scenarios": ["scenario2", "scenario2~*"]},
+          "evaluation": {
             "episodes": 2, "validation_episodes": 200}}, "the highest seed used is, got 1099"),
         ({"evaluation": {"validation_top": 0}}, "[evaluation] validation_top must be >= 1"),
     ],

@@ -79,10 +79,12 @@ def test_recon_evolution_is_the_same_serial_and_pooled():
     assert [i.fitness for i in serial.population] == [i.fitness for i in pooled.population]
 
 
-def test_variants_play_variant_k_with_seed_k_and_keep_a_bounded_pool():
-    fit = RolloutFitness(scenarios=("scenario1", "scenario2"), variants=True)
+def test_a_family_plays_variant_k_with_seed_k_and_keeps_a_bounded_pool():
+    fit = RolloutFitness(scenarios=("scenario1~*", "scenario2~*"))
     assert fit.cases((3, 4)) == [("scenario1~3", 3), ("scenario1~4", 4), ("scenario2~3", 3),
                                  ("scenario2~4", 4)]
+    mixed = RolloutFitness(scenarios=("scenario1", "scenario1~*"))
+    assert mixed.cases((3,)) == [("scenario1", 3), ("scenario1~3", 3)]
     result = fit(GOOD, (5,))
     assert [e["scenario"] for e in result.extra["episodes"]] == ["scenario1~5", "scenario2~5"]
     plain = RolloutFitness(scenarios=("scenario1", "scenario2"))
@@ -104,7 +106,7 @@ def test_a_variant_run_picks_its_tree_on_validation_variants(tmp_path):
         "init": {"min_size": 12, "max_size": 30},
         "evaluation": {"episodes": 1, "seed": 10, "rotate_seeds": True,
                        "validation_episodes": 2, "validation_top": 2},
-        "fitness": {"kind": "rollout", "scenarios": ["scenario1"], "variants": True},
+        "fitness": {"kind": "rollout", "scenarios": ["scenario1~*"]},
     }, "variants.toml")
     result = run_evolution(cfg)
     summary = result.summary
