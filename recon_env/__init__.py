@@ -2,10 +2,13 @@
 
 ``import recon_env`` registers ``Recon-v0``; ``gymnasium.make("recon_env:Recon-v0")`` works
 without importing it first. ``recon_env.parallel_env(...)`` is the PettingZoo team version.
+The hot modules may run compiled (see ``setup.py``); ``RECON_PURE_PYTHON=1`` forces their
+Python sources (:mod:`recon_env._pure`).
 """
 
 from gymnasium.envs.registration import register, registry
 
+from recon_env import _pure  # noqa: F401  (first: it may redirect the imports below)
 from recon_env.env import InvalidActionError, ReconEnv
 from recon_env.parallel import ReconParallelEnv, aec_env, parallel_env
 from recon_env.scenario import Scenario, ScenarioError, list_scenarios, load_scenario

@@ -1,0 +1,71 @@
+"""Build the optional compiled core of recon_env (Cython, pure-Python mode).
+
+The hot modules of the kinematic Recon-v0 step stay plain Python files, typed with Cython's
+pure-Python annotations; here they are compiled to extension modules placed beside their
+sources, which Python then imports first. Without Cython or a C compiler, or when a module
+fails to compile, the build warns in one line and installs the pure-Python package, which
+behaves bit for bit the same, only slower. ``RECON_PURE_PYTHON=1`` at run time ignores built
+modules (see ``recon_env._pure``).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from setuptools import setup
+from setuptools.command.build_ext import build_ext
+
+COMPILED = [
+    "recon_env/geometry.py",
+    "recon_env/flight/kinematic.py",
+    "recon_env/threats.py",
+    "recon_env/guidance.py",
+    "recon_env/world.py",
+    "recon_env/observation.py",
+    "recon_env/env.py",
+]
+# No FMA contraction (GCC's default on FMA targets would change float results) nor fast-math:
+# the compiled modules must round exactly as the interpreter does.
+C_FLAGS = ["-O2", "-ffp-contract=off", "-fno-fast-math"]
+
+
+def warn(reason: object) -> None:
+    print(f"WARNING recon-bt: compiled core not built ({reason}); using pure Python",
+          file=sys.stderr)
+
+
+class OptionalBuildExt(build_ext):
+    """build_ext that falls back to the pure-Python modules instead of failing the install."""
+
+    def run(self) -> None:
+        try:
+            super().run()
+        except Exception as exc:  # noqa: BLE001 (any build failure means: no compiled core)
+            warn(exc)
+
+    def build_extension(self, ext) -> None:
+        try:
+            super().build_extension(ext)
+        except Exception as exc:  # noqa: BLE001
+            warn(f"{ext.name}: {exc}")
+
+
+def extensions() -> list:
+    try:
+        from Cython.Build import cythonize
+    except ImportError as exc:
+        warn(exc)
+        return []
+    from setuptools import Extension
+
+    modules = [Extension(path[:-3].replace("/", "."), [path], extra_compile_args=C_FLAGS)
+               for path in COMPILED]
+    try:
+        return cythonize(modules, compiler_directives={"language_level": 3},
+                         quiet=True)
+    except Exception as exc:  # noqa: BLE001
+        warn(exc)
+        return []
+
+
+setup(ext_modules=extensions(), cmdclass={"build_ext": OptionalBuildExt})
