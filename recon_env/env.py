@@ -167,10 +167,11 @@ class ReconEnv(gym.Env):
             raise InvalidActionError(
                 f"Recon-v0 setpoint action must be 5 finite numbers in [-1, 1], got {action!r}")
         lim = self.scenario.limits
-        sp = Setpoint(float(a[0]) * math.pi,
-                      lim.min_altitude + (a[1] + 1) / 2 * (lim.max_altitude - lim.min_altitude),
-                      lim.min_speed + (a[2] + 1) / 2 * (lim.max_speed - lim.min_speed))
-        return 0, int(a[3] > 0), int(a[4] > 0), sp
+        heading, altitude, speed, sensor, comms = a.tolist()  # floats, never numpy scalars
+        sp = Setpoint(heading * math.pi,
+                      lim.min_altitude + (altitude + 1) / 2 * (lim.max_altitude - lim.min_altitude),
+                      lim.min_speed + (speed + 1) / 2 * (lim.max_speed - lim.min_speed))
+        return 0, int(sensor > 0), int(comms > 0), sp
 
     def render(self) -> np.ndarray | None:
         """The current top-down map as ``(H, W, 3)`` uint8 (``"rgb_array"``), or show it

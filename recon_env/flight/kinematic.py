@@ -2,15 +2,22 @@
 
 Heading, altitude and speed follow their setpoints through first-order laws limited by the
 envelope (turn rate at the bank limit, climb and descent rates, acceleration); fuel burn grows
-with speed and climb. Integration is explicit at ``physics_hz`` inside :meth:`advance`. It is
-plain Python on local floats: one substep costs about half a microsecond, far less than numpy's
-per-call overhead on 3-vectors, which is why it is not vectorised.
+with speed and climb. Integration is explicit at ``physics_hz`` inside :meth:`advance`, on
+local floats (numpy's per-call overhead on 3-vectors would cost more than the arithmetic).
+
+Compiled by ``setup.py`` (Cython, pure-Python mode: the annotations below make the substep
+loop C doubles with libm calls), because the kinematic step must run some 50 times faster than
+the JSBSim one; interpreted, one substep costs about half a microsecond. Both paths give the
+same floats bit for bit (same operations in the same order; ``%`` keeps Python's semantics).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import cython
+from cython.cimports.libc.math import atan, cos, sin, sqrt
 
 from recon_env.flight.base import AircraftState, Setpoint, StartState
 from recon_env.geometry import wrap_angle
@@ -71,25 +78,44 @@ class KinematicFlightModel:
         """Fly the setpoints for ``duration`` seconds (a whole number of physics steps)."""
         env = self.envelope
         s = self.state
-        steps = max(1, round(duration * self.physics_hz))
-        dt = duration / steps
-        east, north, alt, hdg, v, fuel = s.east, s.north, s.altitude, s.heading, s.speed, s.fuel_kg
-        v_cmd = min(max(setpoint.speed, env.min_speed), env.max_speed)
-        burn_k = (env.burn_at_ref_kg_s - env.burn_idle_kg_s) / env.burn_ref_speed ** 2
+        steps: cython.Py_ssize_t = max(1, round(duration * self.physics_hz))
+        dt: cython.double = duration / steps
+        east: cython.double = s.east
+        north: cython.double = s.north
+        alt: cython.double = s.altitude
+        hdg: cython.double = s.heading
+        v: cython.double = s.speed
+        fuel: cython.double = s.fuel_kg
+        v_cmd: cython.double = min(max(setpoint.speed, env.min_speed), env.max_speed)
+        burn_k: cython.double = (env.burn_at_ref_kg_s - env.burn_idle_kg_s) \
+            / env.burn_ref_speed ** 2
         # The loop is the hot path: locals only, and each min(max(x, lo), hi) is written as the
         # two conditionals it means (same result for NaN and signed zeros), so the arithmetic
         # is the same operations in the same order as the plain formulas.
-        g_tan_bank = G * math.tan(env.max_bank)
-        sp_heading, sp_altitude = setpoint.heading, setpoint.altitude
-        k_heading, k_altitude, k_speed = env.heading_gain, env.altitude_gain, env.speed_gain
-        min_climb, max_climb = -env.max_descent_rate, env.max_climb_rate
-        min_accel, max_accel = -env.max_decel, env.max_accel
-        burn_idle, burn_climb = env.burn_idle_kg_s, env.burn_per_climb_kg_s_per_mps
-        sin, cos, sqrt = math.sin, math.cos, math.sqrt
-        turn, climb = 0.0, 0.0
+        g: cython.double = G
+        pi: cython.double = PI
+        two_pi: cython.double = TWO_PI
+        g_tan_bank: cython.double = G * math.tan(env.max_bank)
+        sp_heading: cython.double = setpoint.heading
+        sp_altitude: cython.double = setpoint.altitude
+        k_heading: cython.double = env.heading_gain
+        k_altitude: cython.double = env.altitude_gain
+        k_speed: cython.double = env.speed_gain
+        min_climb: cython.double = -env.max_descent_rate
+        max_climb: cython.double = env.max_climb_rate
+        min_accel: cython.double = -env.max_decel
+        max_accel: cython.double = env.max_accel
+        burn_idle: cython.double = env.burn_idle_kg_s
+        burn_climb: cython.double = env.burn_per_climb_kg_s_per_mps
+        turn: cython.double = 0.0
+        climb: cython.double = 0.0
+        max_turn: cython.double
+        accel: cython.double
+        ground: cython.double
+        _: cython.Py_ssize_t
         for _ in range(steps):
             max_turn = g_tan_bank / v
-            turn = k_heading * ((sp_heading - hdg + PI) % TWO_PI - PI)
+            turn = k_heading * ((sp_heading - hdg + pi) % two_pi - pi)
             if -max_turn > turn:
                 turn = -max_turn
             if max_turn < turn:
@@ -104,7 +130,7 @@ class KinematicFlightModel:
                 accel = min_accel
             if max_accel < accel:
                 accel = max_accel
-            hdg = (hdg + turn * dt + PI) % TWO_PI - PI
+            hdg = (hdg + turn * dt + pi) % two_pi - pi
             ground = v * v - climb * climb
             if 0.0 > ground:
                 ground = 0.0
@@ -119,7 +145,7 @@ class KinematicFlightModel:
         if alt <= 0.0:
             alt, self.fault = 0.0, "crashed"
         self.state = AircraftState(east, north, alt, hdg, v, fuel,
-                                   bank=math.atan(turn * v / G), climb_rate=climb)
+                                   bank=atan(turn * v / g), climb_rate=climb)
         return self.state
 
     def close(self) -> None:
