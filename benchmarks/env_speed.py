@@ -74,16 +74,20 @@ def _timed(f: Callable, samples: list[int]) -> Callable:
 def parts(scenario: str, episodes: int) -> dict[str, float]:
     """Median us per call of env.step and its parts (wrappers cost ~0.1 us each)."""
     samples: dict[str, list[int]] = {k: [] for k in ("step", "world", "advance", "observe")}
-    originals = (recon_env.env.ReconEnv.step, World.step, KinematicFlightModel.advance,
+
+    class TimedWorld(World):  # World may be an extension type, whose methods cannot be patched
+        step = _timed(World.step, samples["world"])
+
+    originals = (recon_env.env.ReconEnv.step, recon_env.env.World, KinematicFlightModel.advance,
                  recon_env.env.observe)
     recon_env.env.ReconEnv.step = _timed(originals[0], samples["step"])
-    World.step = _timed(originals[1], samples["world"])
+    recon_env.env.World = TimedWorld
     KinematicFlightModel.advance = _timed(originals[2], samples["advance"])
     recon_env.env.observe = _timed(originals[3], samples["observe"])
     try:
         run_env(scenario, episodes)
     finally:
-        (recon_env.env.ReconEnv.step, World.step, KinematicFlightModel.advance,
+        (recon_env.env.ReconEnv.step, recon_env.env.World, KinematicFlightModel.advance,
          recon_env.env.observe) = originals
     return {k: statistics.median(v) / 1e3 for k, v in samples.items()}
 

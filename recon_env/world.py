@@ -12,6 +12,13 @@ own (returned home after the report, shot down, crashed, out of fuel). The team 
 reached tiers detected/classified/reported plus the mean over aircraft of each aircraft's own
 part (returned tier, success bonuses, minus its exposure penalty); with one aircraft this is
 the single-agent mission score.
+
+Compiled by ``setup.py`` (Cython, pure-Python mode: :class:`Blue` and :class:`World` are
+extension types with typed attributes, the per-step helpers C methods on C doubles), because
+the kinematic step must run some 50 times faster than the JSBSim one and the interpreted
+mission logic alone costs more than that budget. The ``.py`` file runs unchanged without the
+build, with the same results bit for bit (``math.hypot`` stays Python's own; other math is the
+libm that Python calls too).
 """
 
 from __future__ import annotations
@@ -19,18 +26,22 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import cython
 import numpy as np
+from cython.cimports.libc.math import atan2, exp, fabs, isfinite
 
 from recon_env.flight import FlightModel, Setpoint, StartState, make_flight_model
 from recon_env.geometry import TWO_PI
 from recon_env.guidance import GUIDANCE
 from recon_env.scenario import Agent, Scenario
-from recon_env.threats import EnemyAircraft, GroundSite, Threat, kills
+from recon_env.threats import EnemyAircraft, GroundSite, kills
 from recon_env.vocabulary import FLAG_INDEX
 
 TIERS = ("detected", "classified", "reported", "returned")
 OUTCOMES = ("success", "shot_down", "crashed", "fuel_out", "nan_state", "envelope", "timeout")
 Command = tuple[int, int, int, Setpoint | None]
+_hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
+_PI = math.pi
 
 
 def search_pattern(scenario: Scenario) -> list[tuple[float, float]]:
@@ -46,8 +57,33 @@ def search_pattern(scenario: Scenario) -> list[tuple[float, float]]:
     return points
 
 
+@cython.cclass
 class Blue:
     """One blue recon aircraft: its flight model and its own share of the mission state."""
+
+    spec = cython.declare(object, visibility="public")
+    flight = cython.declare(object, visibility="public")
+    name = cython.declare(object, visibility="public")
+    n_threats = cython.declare(cython.Py_ssize_t, visibility="public")
+    flags = cython.declare(object, visibility="public")
+    state = cython.declare(object, visibility="public")
+    waypoint = cython.declare(cython.Py_ssize_t, visibility="public")
+    search_index = cython.declare(cython.Py_ssize_t, visibility="public")
+    dwell_s = cython.declare(cython.double, visibility="public")
+    transmit_s = cython.declare(cython.double, visibility="public")
+    sensor_narrow = cython.declare(cython.bint, visibility="public")
+    hold_altitude = cython.declare(object, visibility="public")
+    exposure_s = cython.declare(list, visibility="public")
+    distance_flown = cython.declare(cython.double, visibility="public")
+    outcome = cython.declare(object, visibility="public")
+    killed_by = cython.declare(object, visibility="public")
+    returned = cython.declare(cython.bint, visibility="public")
+    bonus = cython.declare(tuple, visibility="public")
+    threat_level = cython.declare(cython.Py_ssize_t, visibility="public")
+    levels = cython.declare(list, visibility="public")
+    ranges = cython.declare(list, visibility="public")
+    near = cython.declare(list, visibility="public")
+    engaged_s = cython.declare(list, visibility="public")
 
     def __init__(self, spec: Agent, flight: FlightModel, n_threats: int):
         self.spec, self.flight, self.name = spec, flight, spec.name
@@ -63,11 +99,11 @@ class Blue:
         self.search_index = -1
         self.dwell_s = self.transmit_s = 0.0
         self.sensor_narrow = False
-        self.hold_altitude: float | None = sp.altitude
+        self.hold_altitude = sp.altitude  # a float, or None while climbing or descending
         self.exposure_s = [0.0, 0.0, 0.0]
         self.distance_flown = 0.0
-        self.outcome: str | None = None
-        self.killed_by: str | None = None
+        self.outcome = None  # or why it ended: returned, shot_down, crashed, ...
+        self.killed_by = None  # or the name of the threat that shot it down
         self.returned = False
         self.bonus = (0.0, 0.0)
         self.threat_level = 0
@@ -81,8 +117,25 @@ class Blue:
         return self.outcome is None
 
 
+@cython.cclass
 class World:
     """Blue recon aircraft on a reconnaissance mission among ground and airborne threats."""
+
+    scenario = cython.declare(object, visibility="public")
+    dt = cython.declare(cython.double, visibility="public")
+    ground = cython.declare(list, visibility="public")
+    air = cython.declare(list, visibility="public")
+    threats = cython.declare(list, visibility="public")
+    blues = cython.declare(list, visibility="public")
+    search_points = cython.declare(list, visibility="public")
+    rng = cython.declare(object, visibility="public")
+    target = cython.declare(tuple, visibility="public")
+    time = cython.declare(cython.double, visibility="public")
+    detected = cython.declare(cython.bint, visibility="public")
+    classified = cython.declare(cython.bint, visibility="public")
+    reported = cython.declare(cython.bint, visibility="public")
+    outcome = cython.declare(object, visibility="public")
+    score = cython.declare(cython.double, visibility="public")
 
     def __init__(self, scenario: Scenario, flight_model: str | FlightModel = "kinematic",
                  decision_hz: float = 1.0, **flight_kwargs: float):
@@ -92,7 +145,7 @@ class World:
         self.dt = 1.0 / decision_hz
         self.ground = [GroundSite(g) for g in scenario.ground_threats]
         self.air = [EnemyAircraft(a) for a in scenario.air_threats]
-        self.threats: list[Threat] = [*self.ground, *self.air]
+        self.threats = [*self.ground, *self.air]
         if not isinstance(flight_model, str) and len(scenario.agents) > 1:
             raise ValueError("a flight-model instance flies one aircraft; pass a backend name "
                              "for a scenario with several blue agents")
@@ -123,7 +176,7 @@ class World:
             b.reset(sc)
         self.time = 0.0
         self.detected = self.classified = self.reported = False
-        self.outcome: str | None = None
+        self.outcome = None  # the team outcome once no aircraft flies on
         self.score = 0.0
         for b in self.blues:
             self._sense(b)
@@ -139,6 +192,15 @@ class World:
         if self.outcome is not None:
             raise RuntimeError("step() after the episode ended; call reset()")
         lim, dt = self.scenario.limits, self.dt
+        pi: cython.double = _PI
+        two_pi: cython.double = TWO_PI
+        b: Blue
+        alt: cython.double
+        speed: cython.double
+        lo: cython.double
+        hi: cython.double
+        e0: cython.double
+        n0: cython.double
         active = [(b, c) for b, c in zip(self.blues, commands, strict=True)
                   if b.outcome is None]
         for b, (manoeuvre, sensor, _, setpoint) in active:
@@ -152,9 +214,12 @@ class World:
             speed = hi if hi < speed else speed
             s = b.state
             e0, n0 = s.east, s.north
+            heading: cython.double = sp.heading
             s = b.state = b.flight.advance(
-                Setpoint((sp.heading + math.pi) % TWO_PI - math.pi, alt, speed), dt)
-            b.distance_flown += math.hypot(s.east - e0, s.north - n0)
+                Setpoint((heading + pi) % two_pi - pi, alt, speed), dt)
+            e1: cython.double = s.east
+            n1: cython.double = s.north
+            b.distance_flown += _hypot(e1 - e0, n1 - n0)
             b.sensor_narrow = sensor == 1
         self.time += dt
         if self.air:
@@ -176,40 +241,59 @@ class World:
                 break
         else:  # no aircraft flies on
             self.outcome = self._team_outcome(active)
-        previous, self.score = self.score, self._score()
+        previous: cython.double = self.score
+        self.score = self._score()
         return self.score - previous
 
     # ------------------------------------------------------------------ mission logic
-    def _mission(self, b: Blue, transmit: bool) -> None:
+    @cython.cfunc
+    def _mission(self, b: Blue, transmit: cython.bint) -> cython.void:
         """Faults, waypoints, sensor and comms of one aircraft."""
         sc, s, dt = self.scenario, b.state, self.dt
-        e, n = s.east, s.north
-        isfinite = math.isfinite
+        e: cython.double = s.east
+        n: cython.double = s.north
         if b.flight.fault is not None or not (isfinite(e) and isfinite(n)
                                               and isfinite(s.altitude)):
             b.outcome = b.flight.fault or "nan_state"
             return
         self._advance_waypoints(b)
+        pi: cython.double = _PI
+        two_pi: cython.double = TWO_PI
         if not self.classified:
             sensor = sc.sensor
-            de, dn = self.target[0] - e, self.target[1] - n
-            d_target = math.hypot(de, dn)
-            off = abs((math.atan2(de, dn) - s.heading + math.pi) % TWO_PI - math.pi)
-            in_fov = off <= sensor.field_of_view / 2.0
+            target_e: cython.double = self.target[0]
+            target_n: cython.double = self.target[1]
+            de: cython.double = target_e - e
+            dn: cython.double = target_n - n
+            d_target: cython.double = _hypot(de, dn)
+            heading: cython.double = s.heading
+            off: cython.double = fabs((atan2(de, dn) - heading + pi) % two_pi - pi)
+            field_of_view: cython.double = sensor.field_of_view
+            in_fov: cython.bint = off <= field_of_view / 2.0
+            detect_range: cython.double = sensor.detect_range
+            classify_range: cython.double = sensor.classify_range
             if not b.sensor_narrow and not self.detected and in_fov and \
-                    d_target <= sensor.detect_range:
+                    d_target <= detect_range:
                 self.detected = True
-            if self.detected and in_fov and d_target <= sensor.classify_range:
-                b.dwell_s += dt if b.sensor_narrow else dt * sensor.wide_dwell_rate
-                self.classified = b.dwell_s >= sensor.dwell_s
-        if transmit and self.classified and not self.reported and \
-                math.hypot(sc.home.east - e, sc.home.north - n) <= sc.comms.range:
-            b.transmit_s += dt
-            self.reported = b.transmit_s >= sc.comms.transmit_s
+            if self.detected and in_fov and d_target <= classify_range:
+                wide_dwell_rate: cython.double = sensor.wide_dwell_rate
+                b.dwell_s += dt if b.sensor_narrow else dt * wide_dwell_rate
+                dwell_s: cython.double = sensor.dwell_s
+                self.classified = b.dwell_s >= dwell_s
+        if transmit and self.classified and not self.reported:
+            home_e: cython.double = sc.home.east
+            home_n: cython.double = sc.home.north
+            comms_range: cython.double = sc.comms.range
+            if _hypot(home_e - e, home_n - n) <= comms_range:
+                b.transmit_s += dt
+                transmit_s: cython.double = sc.comms.transmit_s
+                self.reported = b.transmit_s >= transmit_s
 
-    def _threats(self, b: Blue) -> None:
+    @cython.cfunc
+    def _threats(self, b: Blue) -> cython.void:
         """Threat levels, exposure, kills and the return home of one aircraft."""
         sc, dt = self.scenario, self.dt
+        i: cython.Py_ssize_t
         self._sense(b)
         if b.threat_level:
             b.exposure_s[b.threat_level - 1] += dt
@@ -222,8 +306,12 @@ class World:
                         b.outcome, b.killed_by = "shot_down", t.name
                         return
         s = b.state
-        if self.reported and math.hypot(sc.home.east - s.east, sc.home.north - s.north) <= \
-                sc.home.radius:
+        home_e: cython.double = sc.home.east
+        home_n: cython.double = sc.home.north
+        e: cython.double = s.east
+        n: cython.double = s.north
+        home_radius: cython.double = sc.home.radius
+        if self.reported and _hypot(home_e - e, home_n - n) <= home_radius:
             b.returned, b.outcome = True, "returned"
             w = sc.score
             b.bonus = (w.fuel * s.fuel_kg / b.spec.fuel_kg,
@@ -237,30 +325,47 @@ class World:
         last = ended_now[-1][0] if ended_now else self.blues[-1]
         return last.outcome or "timeout"
 
-    def _passed(self, b: Blue, e: float, n: float) -> bool:
+    @cython.cfunc
+    def _passed(self, b: Blue, e: cython.double, n: cython.double) -> cython.bint:
         """Inside the capture radius, or close and already abeam or behind (no endless circling
         round a point inside the turn radius)."""
-        s, radius = b.state, self.scenario.route.capture_radius
-        de, dn = e - s.east, n - s.north
-        d = math.hypot(de, dn)
-        return d <= radius or (d <= 2.5 * radius and abs(
-            (math.atan2(de, dn) - s.heading + math.pi) % TWO_PI - math.pi) > math.pi / 2)
+        s = b.state
+        radius: cython.double = self.scenario.route.capture_radius
+        east: cython.double = s.east
+        north: cython.double = s.north
+        heading: cython.double = s.heading
+        pi: cython.double = _PI
+        two_pi: cython.double = TWO_PI
+        de: cython.double = e - east
+        dn: cython.double = n - north
+        d: cython.double = _hypot(de, dn)
+        return d <= radius or (d <= 2.5 * radius and fabs(
+            (atan2(de, dn) - heading + pi) % two_pi - pi) > pi / 2)
 
-    def _advance_waypoints(self, b: Blue) -> None:
+    @cython.cfunc
+    def _advance_waypoints(self, b: Blue) -> cython.void:
         wps = self.scenario.route.waypoints
         if b.waypoint < len(wps):
             wp = wps[b.waypoint]
             if self._passed(b, wp[0], wp[1]):
                 b.waypoint += 1
-        if b.search_index >= 0 and self._passed(b, *self.search_points[b.search_index]):
-            b.search_index = (b.search_index + 1) % len(self.search_points)
+        if b.search_index >= 0:
+            point = self.search_points[b.search_index]
+            if self._passed(b, point[0], point[1]):
+                b.search_index = (b.search_index + 1) % len(self.search_points)
 
-    def _sense(self, b: Blue) -> None:
+    @cython.cfunc
+    def _sense(self, b: Blue) -> cython.void:
         """Threat levels on one aircraft and its condition flags from the current geometry."""
         sc, s = self.scenario, b.state
         e, n, alt = s.east, s.north, s.altitude
         levels, ranges, nears = b.levels, b.ranges, b.near
-        level, near_air, near_zone = 0, False, False
+        level: cython.Py_ssize_t = 0
+        lv: cython.Py_ssize_t
+        i: cython.Py_ssize_t
+        near_air: cython.bint = False
+        near_zone: cython.bint = False
+        near: cython.bint
         for i, t in enumerate(self.threats):
             lv, ranges[i], near = t.assess(e, n, alt)
             levels[i], nears[i] = lv, near
@@ -273,14 +378,27 @@ class World:
                     near_zone = True
         b.threat_level = level
         home, area, lim = sc.home, sc.search_area, sc.limits
-        d_home = math.hypot(home.east - e, home.north - n)
-        bingo = (d_home / b.spec.cruise_speed * lim.cruise_burn_kg_s * lim.bingo_margin
-                 + lim.reserve_fuel_kg)
+        east: cython.double = e
+        north: cython.double = n
+        home_e: cython.double = home.east
+        home_n: cython.double = home.north
+        d_home: cython.double = _hypot(home_e - east, home_n - north)
+        cruise_speed: cython.double = b.spec.cruise_speed
+        cruise_burn: cython.double = lim.cruise_burn_kg_s
+        bingo_margin: cython.double = lim.bingo_margin
+        reserve: cython.double = lim.reserve_fuel_kg
+        bingo: cython.double = (d_home / cruise_speed * cruise_burn * bingo_margin + reserve)
+        area_e: cython.double = area.east
+        area_n: cython.double = area.north
+        area_radius: cython.double = area.radius
+        home_radius: cython.double = home.radius
+        comms_range: cython.double = sc.comms.range
+        fuel: cython.double = s.fuel_kg
         b.flags[:] = (self.detected, self.classified, self.reported,
                       b.waypoint >= len(sc.route.waypoints),
-                      math.hypot(area.east - e, area.north - n) <= area.radius,
-                      d_home <= home.radius, d_home <= sc.comms.range,
-                      level >= 1, level >= 2, level >= 3, near_air, near_zone, s.fuel_kg < bingo)
+                      _hypot(area_e - east, area_n - north) <= area_radius,
+                      d_home <= home_radius, d_home <= comms_range,
+                      level >= 1, level >= 2, level >= 3, near_air, near_zone, fuel < bingo)
 
     def _chase(self, t: EnemyAircraft) -> tuple[float, float] | None:
         """Position of the nearest active blue aircraft this enemy detects, if any."""
@@ -291,20 +409,34 @@ class World:
         b = min(seen, key=lambda x: x.ranges[i])
         return b.state.east, b.state.north
 
-    def _score(self) -> float:
+    @cython.cfunc
+    def _score(self) -> cython.double:
         w = self.scenario.score
-        total = w.detected * self.detected + w.classified * self.classified \
-            + w.reported * self.reported
-        n = len(self.blues)
+        w_detected: cython.double = w.detected
+        w_classified: cython.double = w.classified
+        w_reported: cython.double = w.reported
+        w_returned: cython.double = w.returned
+        w_exposure: cython.double = w.exposure
+        scale: cython.double = w.exposure_scale_s
+        total: cython.double = w_detected * self.detected + w_classified * self.classified \
+            + w_reported * self.reported
+        n: cython.Py_ssize_t = len(self.blues)
+        l1: cython.double
+        l2: cython.double
+        l3: cython.double
+        e1: cython.double
+        e2: cython.double
+        e3: cython.double
+        b: Blue
         l1, l2, l3 = w.exposure_level_weights
         for b in self.blues:
-            total += w.returned * b.returned / n
+            total += w_returned * b.returned / n
             if b.returned:
                 total += b.bonus[0] / n
                 total += b.bonus[1] / n
             e1, e2, e3 = b.exposure_s
-            weighted = 0 + l1 * e1 + l2 * e2 + l3 * e3  # the order and start of sum()
-            total -= w.exposure * (1.0 - math.exp(-weighted / w.exposure_scale_s)) / n
+            weighted: cython.double = 0 + l1 * e1 + l2 * e2 + l3 * e3  # as sum() adds
+            total -= w_exposure * (1.0 - exp(-weighted / scale)) / n
         return total
 
     def summary(self) -> dict:
