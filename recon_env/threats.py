@@ -5,16 +5,27 @@ ground site's levels are concentric radii; an enemy aircraft's are ranges inside
 A threat holds one level on each blue aircraft; :meth:`Threat.assess` computes it from the
 aircraft's position, and the per-aircraft bookkeeping (engaged seconds, kills) lives with the
 aircraft.
+
+Compiled by ``setup.py`` (Cython, pure-Python mode: the threats are extension types whose
+geometry runs on C doubles), because :meth:`Threat.assess` runs for every threat on every
+aircraft at every decision step and the kinematic step must run some 50 times faster than the
+JSBSim one. Without the build the same file runs interpreted, with the same results bit for
+bit (``math.hypot`` stays Python's own).
 """
 
 from __future__ import annotations
 
 import math
 
+import cython
 import numpy as np
+from cython.cimports.libc.math import atan2, cos, fabs, sin
 
 from recon_env.geometry import TWO_PI, bearing
 from recon_env.scenario import AirThreat, GroundThreat, KillModel
+
+_hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
+_PI = math.pi
 
 
 def _jitter(rng: np.random.Generator, radius: float) -> tuple[float, float]:
@@ -31,10 +42,17 @@ def kills(kill: KillModel, engaged_s: float, dt: float, rng: np.random.Generator
     return bool(rng.random() < 1.0 - (1.0 - kill.per_second) ** dt)
 
 
+@cython.cclass
 class Threat:
     """What both threat kinds share: a name, a position, a kill model."""
 
     is_air = False
+    name = cython.declare(object, visibility="public")
+    kill = cython.declare(object, visibility="public")
+    spec = cython.declare(object, visibility="public")
+    east = cython.declare(cython.double, visibility="public")
+    north = cython.declare(cython.double, visibility="public")
+    altitude = cython.declare(cython.double, visibility="public")
 
     def __init__(self, name: str, kill: KillModel):
         self.name, self.kill = name, kill
@@ -45,6 +63,7 @@ class Threat:
         raise NotImplementedError
 
 
+@cython.cclass
 class GroundSite(Threat):
     def __init__(self, spec: GroundThreat):
         super().__init__(spec.name, spec.kill)
@@ -54,14 +73,19 @@ class GroundSite(Threat):
         de, dn = _jitter(rng, self.spec.jitter)
         self.east, self.north = self.spec.east + de, self.spec.north + dn
 
-    def assess(self, east: float, north: float, altitude: float) -> tuple[int, float, bool]:
+    def assess(self, east: cython.double, north: cython.double,
+               altitude: cython.double) -> tuple[int, float, bool]:
         s = self.spec
-        d = math.hypot(east - self.east, north - self.north)
-        level = (3 if d <= s.engagement_radius else 2 if d <= s.tracking_radius
-                 else 1 if d <= s.detection_radius else 0)
-        return level, d, d <= 1.25 * s.tracking_radius
+        d: cython.double = _hypot(east - self.east, north - self.north)
+        engagement: cython.double = s.engagement_radius
+        tracking: cython.double = s.tracking_radius
+        detection: cython.double = s.detection_radius
+        level = (3 if d <= engagement else 2 if d <= tracking
+                 else 1 if d <= detection else 0)
+        return level, d, d <= 1.25 * tracking
 
 
+@cython.cclass
 class EnemyAircraft(Threat):
     """An enemy fighter, turn-rate limited. Uncontrolled, it flies its waypoint loop (patrol);
     a controllable one takes a red command each step
@@ -69,11 +93,14 @@ class EnemyAircraft(Threat):
 
     is_air = True
     MAX_TURN_RATE = math.radians(9.0)
+    route = cython.declare(list, visibility="public")
+    index = cython.declare(cython.Py_ssize_t, visibility="public")
+    heading = cython.declare(cython.double, visibility="public")
 
     def __init__(self, spec: AirThreat):
         super().__init__(spec.name, spec.kill)
         self.spec = spec
-        self.route: list[tuple[float, float]] = []
+        self.route = []
         self.index = 0
         self.heading = 0.0
 
@@ -86,41 +113,59 @@ class EnemyAircraft(Threat):
         (self.east, self.north), self.altitude, self.index = self.route[0], s.altitude, 1
         self.heading = bearing(self.east, self.north, *self.route[1])
 
-    def move(self, dt: float, mode: int = 0, chase: tuple[float, float] | None = None) -> None:
+    def move(self, dt: cython.double, mode: int = 0,
+             chase: tuple[float, float] | None = None) -> None:
         """Fly one step: patrol (0), intercept ``chase`` (1; patrol when None), return to the
         first route point (2) or hold course (3)."""
-        east, north, heading, speed = self.east, self.north, self.heading, self.spec.speed
+        east: cython.double = self.east
+        north: cython.double = self.north
+        heading: cython.double = self.heading
+        speed: cython.double = self.spec.speed
+        pi: cython.double = _PI
+        two_pi: cython.double = TWO_PI
         if mode == 1 and chase is not None:
-            goal: tuple[float, float] | None = chase
+            goal = chase
         elif mode == 2:
             goal = self.route[0]
         elif mode == 3:
             goal = None
         else:
+            te: cython.double
+            tn: cython.double
             te, tn = self.route[self.index]
-            if math.hypot(te - east, tn - north) < speed * dt * 2.0:
+            if _hypot(te - east, tn - north) < speed * dt * 2.0:
                 self.index = (self.index + 1) % len(self.route)
             goal = self.route[self.index]
         if goal is not None:
             # wrap_angle and min(max(err, -limit), limit), written out (same operations)
-            err = (math.atan2(goal[0] - east, goal[1] - north) - heading + math.pi) % TWO_PI \
-                - math.pi
-            limit = self.MAX_TURN_RATE * dt
+            goal_e: cython.double = goal[0]
+            goal_n: cython.double = goal[1]
+            err: cython.double = (atan2(goal_e - east, goal_n - north) - heading + pi) % two_pi \
+                - pi
+            limit: cython.double = self.MAX_TURN_RATE * dt
             if -limit > err:
                 err = -limit
             if limit < err:
                 err = limit
-            heading = self.heading = (heading + err + math.pi) % TWO_PI - math.pi
-        step = speed * dt
-        self.east = east + step * math.sin(heading)
-        self.north = north + step * math.cos(heading)
+            heading = self.heading = (heading + err + pi) % two_pi - pi
+        step: cython.double = speed * dt
+        self.east = east + step * sin(heading)
+        self.north = north + step * cos(heading)
 
-    def assess(self, east: float, north: float, altitude: float) -> tuple[int, float, bool]:
+    def assess(self, east: cython.double, north: cython.double,
+               altitude: cython.double) -> tuple[int, float, bool]:
         s = self.spec
-        de, dn = east - self.east, north - self.north
-        d = math.hypot(math.hypot(de, dn), altitude - self.altitude)
-        off = abs((math.atan2(de, dn) - self.heading + math.pi) % TWO_PI - math.pi)
-        in_cone = off <= s.radar_cone / 2.0
-        level = (0 if not in_cone else 3 if d <= s.weapon_range
-                 else 2 if d <= s.track_range else 1 if d <= s.radar_range else 0)
-        return level, d, d <= 1.25 * s.radar_range
+        pi: cython.double = _PI
+        two_pi: cython.double = TWO_PI
+        de: cython.double = east - self.east
+        dn: cython.double = north - self.north
+        d: cython.double = _hypot(_hypot(de, dn), altitude - self.altitude)
+        off: cython.double = fabs((atan2(de, dn) - self.heading + pi) % two_pi - pi)
+        radar_cone: cython.double = s.radar_cone
+        weapon_range: cython.double = s.weapon_range
+        track_range: cython.double = s.track_range
+        radar_range: cython.double = s.radar_range
+        in_cone: cython.bint = off <= radar_cone / 2.0
+        level = (0 if not in_cone else 3 if d <= weapon_range
+                 else 2 if d <= track_range else 1 if d <= radar_range else 0)
+        return level, d, d <= 1.25 * radar_range
