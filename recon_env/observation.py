@@ -13,13 +13,20 @@ Fields (float32 unless noted; bearings are relative to the aircraft's heading, r
 - ``threats`` (K x 5): the K nearest known threats, nearest first, each row: known (1/0),
   airborne (1/0), bearing, range, level; ground sites are always known (briefed), enemy aircraft
   once within the aircraft's threat-warning range. Unused rows are zeros.
+
+:func:`observe` is compiled by ``setup.py`` (Cython, pure-Python mode: its arithmetic runs on
+C doubles), because it runs at every step and the kinematic step must run some 50 times
+faster than the JSBSim one. Without the build the same file runs interpreted, with the same
+float32 values bit for bit (``math.hypot`` stays Python's own).
 """
 
 from __future__ import annotations
 
 import math
 
+import cython
 import numpy as np
+from cython.cimports.libc.math import atan2
 from gymnasium import spaces
 
 from recon_env.geometry import bearing, distance, wrap_angle
@@ -63,31 +70,44 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
     earlier observation.
     """
     sc, s = world.scenario, blue.state
-    e, n, hdg = s.east, s.north, s.heading
+    e: cython.double = s.east
+    n: cython.double = s.north
+    hdg: cython.double = s.heading
+    max_range: cython.double = MAX_RANGE
+    pi: cython.double = PI
+    two_pi: cython.double = TWO_PI
     # own: the clamps mirror min(max(x, lo), hi), NaN and signed zeros included
-    east = -MAX_RANGE if -MAX_RANGE > e else e
-    north = -MAX_RANGE if -MAX_RANGE > n else n
-    alt = s.altitude
+    east: cython.double = -max_range if -max_range > e else e
+    north: cython.double = -max_range if -max_range > n else n
+    alt: cython.double = s.altitude
     alt = 0.0 if 0.0 > alt else alt
-    speed = s.speed
+    speed: cython.double = s.speed
     speed = 0.0 if 0.0 > speed else speed
-    fuel = s.fuel_kg / sc.agent.fuel_kg
+    fuel_kg: cython.double = s.fuel_kg
+    full_kg: cython.double = sc.agent.fuel_kg
+    fuel: cython.double = fuel_kg / full_kg
     fuel = 0.0 if 0.0 > fuel else fuel
+    dwell: cython.double
+    transmit: cython.double
     if world.classified:
         dwell = 1.0
     else:
         dwell = sc.sensor.dwell_s
-        dwell = blue.dwell_s / (1e-9 if 1e-9 > dwell else dwell)
+        dwell_s: cython.double = blue.dwell_s
+        dwell = dwell_s / (1e-9 if 1e-9 > dwell else dwell)
         dwell = 1.0 if 1.0 < dwell else dwell
     if world.reported:
         transmit = 1.0
     else:
         transmit = sc.comms.transmit_s
-        transmit = blue.transmit_s / (1e-9 if 1e-9 > transmit else transmit)
+        transmit_s: cython.double = blue.transmit_s
+        transmit = transmit_s / (1e-9 if 1e-9 > transmit else transmit)
         transmit = 1.0 if 1.0 < transmit else transmit
-    elapsed = world.time / sc.limits.time_limit_s
-    values = [MAX_RANGE if MAX_RANGE < east else east, MAX_RANGE if MAX_RANGE < north else north,
-              30000.0 if 30000.0 < alt else alt, (hdg + PI) % TWO_PI - PI,
+    time: cython.double = world.time
+    time_limit: cython.double = sc.limits.time_limit_s
+    elapsed: cython.double = time / time_limit
+    values = [max_range if max_range < east else east, max_range if max_range < north else north,
+              30000.0 if 30000.0 < alt else alt, (hdg + pi) % two_pi - pi,
               1000.0 if 1000.0 < speed else speed, 1.0 if 1.0 < fuel else fuel,
               0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
               dwell, transmit, 1.0 if 1.0 < elapsed else elapsed]
@@ -103,18 +123,23 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
     ranges, levels, threats = blue.ranges, blue.levels, world.threats
     rows = sorted([(ranges[i], i) for i, t in enumerate(threats)
                    if not t.is_air or ranges[i] <= warning_range])
-    slot = OBS_FLOATS + 2
+    slot: cython.Py_ssize_t = OBS_FLOATS + 2
     for _, i in rows[:max_threats]:
         t = threats[i]
         values += (1.0, 1.0 if t.is_air else 0.0, 0.0, 0.0, levels[i])
         points.append((slot, t.east, t.north))
         slot += 5
-    atan2, hypot = math.atan2, math.hypot
+    hypot = math.hypot  # CPython's own, which libm's hypot need not match bit for bit
+    te: cython.double
+    tn: cython.double
+    de: cython.double
+    dn: cython.double
+    d: cython.double
     for slot, te, tn in points:
         de, dn = te - e, tn - n
-        values[slot] = (atan2(de, dn) - hdg + PI) % TWO_PI - PI  # as wrap_angle does
+        values[slot] = (atan2(de, dn) - hdg + pi) % two_pi - pi  # as wrap_angle does
         d = hypot(de, dn)
-        values[slot + 1] = MAX_RANGE if MAX_RANGE < d else d
+        values[slot + 1] = max_range if max_range < d else d
     values += (0.0,) * (OBS_FLOATS + 5 * max_threats - len(values))
     buf = np.fromiter(values, np.float32, len(values))
     return {
