@@ -17,6 +17,7 @@ from setuptools.command.build_ext import build_ext
 
 COMPILED = [
     "recon_env/geometry.py",
+    "recon_env/flight/base.py",
     "recon_env/flight/kinematic.py",
     "recon_env/threats.py",
     "recon_env/guidance.py",

@@ -8,6 +8,12 @@ the backend (for JSBSim: inside the FDM's C++ loop).
 Frame and units: local east-north-up metres around the scenario's geodetic
 origin; heading in radians clockwise from north in [-pi, pi); speeds in m/s
 (true airspeed); fuel in kg.
+
+Compiled by ``setup.py`` (Cython, pure-Python mode): :class:`AircraftState` and
+:class:`Setpoint` then are extension-type dataclasses with C double fields, built some ten
+times faster than Python dataclasses (two or three of them per decision step, in a step that
+must run some 50 times faster than the JSBSim one). Interpreted, they are plain dataclasses;
+fields given as ints or numpy floats become Python floats only when compiled.
 """
 
 from __future__ import annotations
@@ -15,8 +21,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
+import cython
 
-@dataclass
+
+@cython.dataclasses.dataclass
+@cython.cclass
 class AircraftState:
     """Kinematic state of one aircraft, SI units, ENU frame."""
 
@@ -31,7 +40,8 @@ class AircraftState:
     climb_rate: float = 0.0
 
 
-@dataclass(frozen=True)
+@cython.dataclasses.dataclass(frozen=True)
+@cython.cclass
 class Setpoint:
     """What the guidance asks the autopilot to hold."""
 
