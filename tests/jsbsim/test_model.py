@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -134,7 +135,7 @@ def test_non_finite_state_is_a_fault_and_the_next_episode_is_clean():
     model.fdm["ap/k-load-factor-p"] = math.nan  # elevator, then the whole state
     state = model.advance(Setpoint(0.3, 2000.0, 250.0), 1.0)
     assert model.fault == "nan_state"
-    assert all(math.isfinite(v) for v in state.__dict__.values())  # last good state
+    assert all(math.isfinite(v) for v in dataclasses.astuple(state))  # last good state
     model.fdm["ap/k-load-factor-p"] = 0.15
     assert _episode(model, A, PLAN_A[:20]) == reference
 
