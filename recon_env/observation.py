@@ -36,6 +36,7 @@ MAX_RANGE = 2.0e6
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 OBS_FLOATS = 18  # own 6, waypoint, search_area, home 2 each, target 3, progress 3
+_hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
 
 
 def observation_space(max_threats: int) -> spaces.Dict:
@@ -111,36 +112,29 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
               1000.0 if 1000.0 < speed else speed, 1.0 if 1.0 < fuel else fuel,
               0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
               dwell, transmit, 1.0 if 1.0 < elapsed else elapsed]
-    # the points whose bearing (relative to the heading) and range fill values[slot:slot + 2]
+    values += (0.0,) * (5 * max_threats)
+    # bearing (relative to the heading) and range of each point fill values[slot:slot + 2]
     area, home, wps = sc.search_area, sc.home, sc.route.waypoints
-    points = [(8, area.east, area.north), (10, home.east, home.north)]
+    _bearing_range(values, 8, area.east, area.north, e, n, hdg)
+    _bearing_range(values, 10, home.east, home.north, e, n, hdg)
     if blue.waypoint < len(wps):
         wp = wps[blue.waypoint]
-        points.append((6, wp[0], wp[1]))
+        _bearing_range(values, 6, wp[0], wp[1], e, n, hdg)
     if world.detected:
-        points.append((12, *world.target))
+        target = world.target
+        _bearing_range(values, 12, target[0], target[1], e, n, hdg)
         values[14] = 1.0
     ranges, levels, threats = blue.ranges, blue.levels, world.threats
     rows = sorted([(ranges[i], i) for i, t in enumerate(threats)
                    if not t.is_air or ranges[i] <= warning_range])
-    slot: cython.Py_ssize_t = OBS_FLOATS + 2
+    slot: cython.Py_ssize_t = OBS_FLOATS
     for _, i in rows[:max_threats]:
         t = threats[i]
-        values += (1.0, 1.0 if t.is_air else 0.0, 0.0, 0.0, levels[i])
-        points.append((slot, t.east, t.north))
+        values[slot] = 1.0
+        values[slot + 1] = 1.0 if t.is_air else 0.0
+        _bearing_range(values, slot + 2, t.east, t.north, e, n, hdg)
+        values[slot + 4] = levels[i]
         slot += 5
-    hypot = math.hypot  # CPython's own, which libm's hypot need not match bit for bit
-    te: cython.double
-    tn: cython.double
-    de: cython.double
-    dn: cython.double
-    d: cython.double
-    for slot, te, tn in points:
-        de, dn = te - e, tn - n
-        values[slot] = (atan2(de, dn) - hdg + pi) % two_pi - pi  # as wrap_angle does
-        d = hypot(de, dn)
-        values[slot + 1] = max_range if max_range < d else d
-    values += (0.0,) * (OBS_FLOATS + 5 * max_threats - len(values))
     buf = np.fromiter(values, np.float32, len(values))
     return {
         "own": buf[0:6],
@@ -153,6 +147,21 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         "progress": buf[15:18],
         "threats": buf[18:].reshape(max_threats, 5),
     }
+
+
+@cython.cfunc
+def _bearing_range(values: list, slot: cython.Py_ssize_t, te: cython.double, tn: cython.double,
+                   e: cython.double, n: cython.double, hdg: cython.double) -> cython.void:
+    """values[slot], values[slot + 1] = bearing relative to ``hdg``, clamped range of the point
+    ``te``, ``tn`` seen from ``e``, ``n``."""
+    pi: cython.double = PI
+    two_pi: cython.double = TWO_PI
+    max_range: cython.double = MAX_RANGE
+    de: cython.double = te - e
+    dn: cython.double = tn - n
+    values[slot] = (atan2(de, dn) - hdg + pi) % two_pi - pi  # as wrap_angle does
+    d: cython.double = _hypot(de, dn)
+    values[slot + 1] = max_range if max_range < d else d
 
 
 def red_observation_space(n_blue: int) -> spaces.Dict:
