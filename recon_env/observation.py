@@ -66,9 +66,9 @@ def observation_space(max_threats: int) -> spaces.Dict:
 def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np.ndarray | int]:
     """Fill one blue aircraft's observation from a :class:`~recon_env.world.World`.
 
-    Every float is computed in Python and converted in one ``np.fromiter`` call; the Box fields
-    are views of that fresh buffer, so each call returns new arrays that share nothing with an
-    earlier observation.
+    Every float is written into one fresh float32 buffer (through a C view of it when
+    compiled); the Box fields are views of that buffer, so each call returns new arrays that
+    share nothing with an earlier observation.
     """
     sc, s = world.scenario, blue.state
     e: cython.double = s.east
@@ -107,12 +107,17 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
     time: cython.double = world.time
     time_limit: cython.double = sc.limits.time_limit_s
     elapsed: cython.double = time / time_limit
-    values = [max_range if max_range < east else east, max_range if max_range < north else north,
-              30000.0 if 30000.0 < alt else alt, (hdg + pi) % two_pi - pi,
-              1000.0 if 1000.0 < speed else speed, 1.0 if 1.0 < fuel else fuel,
-              0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-              dwell, transmit, 1.0 if 1.0 < elapsed else elapsed]
-    values += (0.0,) * (5 * max_threats)
+    buf = np.zeros(OBS_FLOATS + 5 * max_threats, np.float32)
+    values: cython.float[::1] = buf
+    values[0] = max_range if max_range < east else east
+    values[1] = max_range if max_range < north else north
+    values[2] = 30000.0 if 30000.0 < alt else alt
+    values[3] = (hdg + pi) % two_pi - pi
+    values[4] = 1000.0 if 1000.0 < speed else speed
+    values[5] = 1.0 if 1.0 < fuel else fuel
+    values[15] = dwell
+    values[16] = transmit
+    values[17] = 1.0 if 1.0 < elapsed else elapsed
     # bearing (relative to the heading) and range of each point fill values[slot:slot + 2]
     area, home, wps = sc.search_area, sc.home, sc.route.waypoints
     _bearing_range(values, 8, area.east, area.north, e, n, hdg)
@@ -135,7 +140,6 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         _bearing_range(values, slot + 2, t.east, t.north, e, n, hdg)
         values[slot + 4] = levels[i]
         slot += 5
-    buf = np.fromiter(values, np.float32, len(values))
     return {
         "own": buf[0:6],
         "flags": blue.flags.copy(),
@@ -150,8 +154,9 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
 
 
 @cython.cfunc
-def _bearing_range(values: list, slot: cython.Py_ssize_t, te: cython.double, tn: cython.double,
-                   e: cython.double, n: cython.double, hdg: cython.double) -> cython.void:
+def _bearing_range(values: cython.float[::1], slot: cython.Py_ssize_t, te: cython.double,
+                   tn: cython.double, e: cython.double, n: cython.double,
+                   hdg: cython.double) -> cython.void:
     """values[slot], values[slot + 1] = bearing relative to ``hdg``, clamped range of the point
     ``te``, ``tn`` seen from ``e``, ``n``."""
     pi: cython.double = PI
