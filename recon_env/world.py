@@ -394,11 +394,20 @@ class World:
         home_radius: cython.double = home.radius
         comms_range: cython.double = sc.comms.range
         fuel: cython.double = s.fuel_kg
-        b.flags[:] = (self.detected, self.classified, self.reported,
-                      b.waypoint >= len(sc.route.waypoints),
-                      _hypot(area_e - east, area_n - north) <= area_radius,
-                      d_home <= home_radius, d_home <= comms_range,
-                      level >= 1, level >= 2, level >= 3, near_air, near_zone, fuel < bingo)
+        flags: cython.schar[::1] = b.flags  # FLAGS order
+        flags[0] = self.detected
+        flags[1] = self.classified
+        flags[2] = self.reported
+        flags[3] = b.waypoint >= len(sc.route.waypoints)
+        flags[4] = _hypot(area_e - east, area_n - north) <= area_radius
+        flags[5] = d_home <= home_radius
+        flags[6] = d_home <= comms_range
+        flags[7] = level >= 1
+        flags[8] = level >= 2
+        flags[9] = level >= 3
+        flags[10] = near_air
+        flags[11] = near_zone
+        flags[12] = fuel < bingo
 
     def _chase(self, t: EnemyAircraft) -> tuple[float, float] | None:
         """Position of the nearest active blue aircraft this enemy detects, if any."""
