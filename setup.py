@@ -39,16 +39,29 @@ class OptionalBuildExt(build_ext):
     """build_ext that falls back to the pure-Python modules instead of failing the install."""
 
     def run(self) -> None:
+        self.failed: list[str] = []
+        self.reason: object = None
         try:
             super().run()
         except Exception as exc:  # noqa: BLE001 (any build failure means: no compiled core)
-            warn(exc)
+            self.failed, self.reason = ["all modules"], exc
+        if self.failed:
+            warn(f"{', '.join(self.failed)}: {self.reason}")
 
     def build_extension(self, ext) -> None:
         try:
             super().build_extension(ext)
         except Exception as exc:  # noqa: BLE001
-            warn(f"{ext.name}: {exc}")
+            self.failed.append(ext.name)
+            self.reason = self.reason or exc
+
+    def copy_extensions_to_source(self) -> None:
+        built = self.extensions
+        self.extensions = [ext for ext in built if ext.name not in self.failed]
+        try:
+            super().copy_extensions_to_source()
+        finally:
+            self.extensions = built
 
 
 def extensions() -> list:
