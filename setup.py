@@ -10,7 +10,10 @@ modules (see ``recon_env._pure``).
 
 from __future__ import annotations
 
+import hashlib
+import json
 import sys
+from pathlib import Path
 
 from setuptools import setup
 from setuptools.command.build_ext import build_ext
@@ -28,6 +31,7 @@ COMPILED = [
 # No FMA contraction (GCC's default on FMA targets would change float results) nor fast-math:
 # the compiled modules must round exactly as the interpreter does.
 C_FLAGS = ["-O2", "-ffp-contract=off", "-fno-fast-math"]
+MANIFEST = "recon_env/_compiled.json"  # read by recon_env._pure to spot stale extensions
 
 
 def warn(reason: object) -> None:
@@ -47,6 +51,18 @@ class OptionalBuildExt(build_ext):
             self.failed, self.reason = ["all modules"], exc
         if self.failed:
             warn(f"{', '.join(self.failed)}: {self.reason}")
+        if self.reason is None or self.failed != ["all modules"]:
+            self.write_manifest()
+
+    def write_manifest(self) -> None:
+        """Record the hash of each compiled module's source beside the built package."""
+        record = {path[:-3].replace("/", "."): hashlib.sha256(Path(path).read_bytes()).hexdigest()
+                  for path in COMPILED if path[:-3].replace("/", ".") not in self.failed}
+        text = json.dumps(record, indent=1, sort_keys=True) + "\n"
+        for root in [self.build_lib, "."] if self.inplace else [self.build_lib]:
+            target = Path(root, MANIFEST)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_text(text)
 
     def build_extension(self, ext) -> None:
         try:

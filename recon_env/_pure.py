@@ -1,26 +1,37 @@
 """The switch between the compiled core and its pure-Python sources.
 
 ``setup.py`` may compile some recon_env modules (Cython, pure-Python mode) into extension
-modules beside their ``.py`` files; Python imports those first. With ``RECON_PURE_PYTHON=1`` in
-the environment, importing this module (recon_env's ``__init__`` does it first) puts a finder
-in front that loads every recon_env module from its ``.py`` source instead: the interpreted
-path, bit for bit the same results, slower; e.g. to test both paths on one build.
+modules beside their ``.py`` files; Python imports those first. Importing this module
+(recon_env's ``__init__`` does it first) puts a finder in front that loads a module from its
+``.py`` source instead when
+
+- ``RECON_PURE_PYTHON=1`` is in the environment: every module, the interpreted path (the same
+  results bit for bit, slower), e.g. to test both paths on one build; or
+- the source differs from the one its extension was built from (``_compiled.json``, written
+  by the build, holds their hashes): a stale build after an edit, with a warning, so an edit
+  never silently runs the old code.
+
 :func:`compiled_modules` says which modules run compiled.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import importlib.abc
 import importlib.machinery
 import importlib.util
+import json
 import os
 import sys
+import warnings
 from pathlib import Path
 from types import ModuleType
 
 ENV_VAR = "RECON_PURE_PYTHON"
 PACKAGE = __name__.rpartition(".")[0]
 ROOT = Path(__file__).resolve().parent
+MANIFEST = "_compiled.json"  # {module name: sha256 of the source it was compiled from}
 
 
 def pure_python_requested() -> bool:
@@ -28,8 +39,23 @@ def pure_python_requested() -> bool:
     return os.environ.get(ENV_VAR, "") not in ("", "0")
 
 
+def source_hash(path: Path) -> str:
+    """The hash under which the build records the source of a compiled module."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@functools.cache
+def built_from() -> dict[str, str]:
+    """The build's record of the sources its extensions were compiled from (may be empty)."""
+    try:
+        return json.loads((ROOT / MANIFEST).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
 class SourceFirstFinder(importlib.abc.MetaPathFinder):
-    """Finds ``recon_env.*`` modules as their ``.py`` files, ignoring compiled twins."""
+    """Finds ``recon_env.*`` modules as their ``.py`` files when asked to or when their
+    extension is stale; otherwise leaves them to the normal finders."""
 
     def find_spec(self, fullname: str, path=None, target=None):
         if not fullname.startswith(PACKAGE + "."):
@@ -37,11 +63,18 @@ class SourceFirstFinder(importlib.abc.MetaPathFinder):
         source = ROOT.joinpath(*fullname.split(".")[1:]).with_suffix(".py")
         if not source.is_file():
             return None  # a subpackage or a missing module: the normal finders decide
+        if not pure_python_requested():
+            built = built_from().get(fullname)
+            if built is None or built == source_hash(source):
+                return None
+            warnings.warn(f"{fullname}: compiled from another version of {source.name}; running "
+                          f"the source (rebuild: python setup.py build_ext --inplace)",
+                          RuntimeWarning, stacklevel=2)
         return importlib.util.spec_from_file_location(
             fullname, source, loader=importlib.machinery.SourceFileLoader(fullname, str(source)))
 
 
-if pure_python_requested() and not any(isinstance(f, SourceFirstFinder) for f in sys.meta_path):
+if not any(isinstance(f, SourceFirstFinder) for f in sys.meta_path):
     sys.meta_path.insert(0, SourceFirstFinder())
 
 

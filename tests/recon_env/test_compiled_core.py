@@ -93,12 +93,28 @@ def test_pure_python_fallback_flies_the_same_episodes():
     assert digest == pure_digest
 
 
-def test_source_first_finder_loads_python_files_only():
+def test_source_first_finder_loads_python_files_when_asked(monkeypatch):
     finder = _pure.SourceFirstFinder()
+    monkeypatch.setenv(_pure.ENV_VAR, "1")
     spec = finder.find_spec("recon_env.world")
     assert spec is not None and spec.origin == str(ROOT / "world.py")
     assert finder.find_spec("recon_env.flight") is None  # a package: the normal finders decide
     assert finder.find_spec("numpy") is None
+    monkeypatch.setenv(_pure.ENV_VAR, "0")
+    monkeypatch.setattr(_pure, "built_from", lambda: {})
+    assert finder.find_spec("recon_env.world") is None  # not built: the normal finders decide
+
+
+def test_a_stale_extension_gives_way_to_its_source_with_a_warning(monkeypatch):
+    finder = _pure.SourceFirstFinder()
+    monkeypatch.delenv(_pure.ENV_VAR, raising=False)
+    current = _pure.source_hash(ROOT / "world.py")
+    monkeypatch.setattr(_pure, "built_from", lambda: {"recon_env.world": current})
+    assert finder.find_spec("recon_env.world") is None  # up to date: the extension is used
+    monkeypatch.setattr(_pure, "built_from", lambda: {"recon_env.world": "0" * 64})
+    with pytest.warns(RuntimeWarning, match="recon_env.world: compiled from another version"):
+        spec = finder.find_spec("recon_env.world")
+    assert spec is not None and spec.origin == str(ROOT / "world.py")
 
 
 @pytest.mark.slow
