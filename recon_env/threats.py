@@ -65,9 +65,17 @@ class Threat:
 
 @cython.cclass
 class GroundSite(Threat):
+    # the spec's radii (a frozen dataclass), read once as C doubles
+    _detection = cython.declare(cython.double)
+    _tracking = cython.declare(cython.double)
+    _engagement = cython.declare(cython.double)
+
     def __init__(self, spec: GroundThreat):
         super().__init__(spec.name, spec.kill)
         self.spec = spec
+        self._detection = spec.detection_radius
+        self._tracking = spec.tracking_radius
+        self._engagement = spec.engagement_radius
 
     def reset(self, rng: np.random.Generator) -> None:
         de, dn = _jitter(rng, self.spec.jitter)
@@ -75,14 +83,10 @@ class GroundSite(Threat):
 
     def assess(self, east: cython.double, north: cython.double,
                altitude: cython.double) -> tuple[int, float, bool]:
-        s = self.spec
         d: cython.double = _hypot(east - self.east, north - self.north)
-        engagement: cython.double = s.engagement_radius
-        tracking: cython.double = s.tracking_radius
-        detection: cython.double = s.detection_radius
-        level = (3 if d <= engagement else 2 if d <= tracking
-                 else 1 if d <= detection else 0)
-        return level, d, d <= 1.25 * tracking
+        level = (3 if d <= self._engagement else 2 if d <= self._tracking
+                 else 1 if d <= self._detection else 0)
+        return level, d, d <= 1.25 * self._tracking
 
 
 @cython.cclass
@@ -96,10 +100,21 @@ class EnemyAircraft(Threat):
     route = cython.declare(list, visibility="public")
     index = cython.declare(cython.Py_ssize_t, visibility="public")
     heading = cython.declare(cython.double, visibility="public")
+    # the spec's numbers (a frozen dataclass), read once as C doubles
+    _speed = cython.declare(cython.double)
+    _radar_range = cython.declare(cython.double)
+    _track_range = cython.declare(cython.double)
+    _weapon_range = cython.declare(cython.double)
+    _radar_cone = cython.declare(cython.double)
 
     def __init__(self, spec: AirThreat):
         super().__init__(spec.name, spec.kill)
         self.spec = spec
+        self._speed = spec.speed
+        self._radar_range = spec.radar_range
+        self._track_range = spec.track_range
+        self._weapon_range = spec.weapon_range
+        self._radar_cone = spec.radar_cone
         self.route = []
         self.index = 0
         self.heading = 0.0
@@ -120,7 +135,7 @@ class EnemyAircraft(Threat):
         east: cython.double = self.east
         north: cython.double = self.north
         heading: cython.double = self.heading
-        speed: cython.double = self.spec.speed
+        speed: cython.double = self._speed
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
         if mode == 1 and chase is not None:
@@ -154,18 +169,13 @@ class EnemyAircraft(Threat):
 
     def assess(self, east: cython.double, north: cython.double,
                altitude: cython.double) -> tuple[int, float, bool]:
-        s = self.spec
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
         de: cython.double = east - self.east
         dn: cython.double = north - self.north
         d: cython.double = _hypot(_hypot(de, dn), altitude - self.altitude)
         off: cython.double = fabs((atan2(de, dn) - self.heading + pi) % two_pi - pi)
-        radar_cone: cython.double = s.radar_cone
-        weapon_range: cython.double = s.weapon_range
-        track_range: cython.double = s.track_range
-        radar_range: cython.double = s.radar_range
-        in_cone: cython.bint = off <= radar_cone / 2.0
-        level = (0 if not in_cone else 3 if d <= weapon_range
-                 else 2 if d <= track_range else 1 if d <= radar_range else 0)
-        return level, d, d <= 1.25 * radar_range
+        in_cone: cython.bint = off <= self._radar_cone / 2.0
+        level = (0 if not in_cone else 3 if d <= self._weapon_range
+                 else 2 if d <= self._track_range else 1 if d <= self._radar_range else 0)
+        return level, d, d <= 1.25 * self._radar_range
