@@ -51,6 +51,10 @@ parallel env (``recon_env.parallel_env``) flies them all.
 
 ## Version History
 * v0: initial version.
+
+This module and the simulation core are compiled by ``setup.py`` when a C compiler is at hand
+(Cython, pure-Python mode; the kinematic step must run some 50 times faster than the JSBSim
+one); ``RECON_PURE_PYTHON=1`` runs the same files interpreted, with the same results.
 """
 
 from __future__ import annotations

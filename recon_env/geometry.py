@@ -1,6 +1,10 @@
 """Geometry: the local east-north-up frame (metres, radians clockwise from north) and its
 tie to latitude and longitude on the WGS84 ellipsoid (:class:`LocalFrame`), which the JSBSim
-backend and the Tacview recorder share."""
+backend and the Tacview recorder share.
+
+Compiled by ``setup.py`` (Cython, untyped) with the other modules of the kinematic step, which
+must run some 50 times faster than the JSBSim one; the same file runs interpreted without it.
+"""
 
 from __future__ import annotations
 

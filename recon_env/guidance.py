@@ -3,6 +3,9 @@
 Each takes the world and one blue aircraft and returns the heading, altitude and speed its
 autopilot should hold for the next decision step. :data:`GUIDANCE` lists them in the order of
 :data:`recon_env.vocabulary.MANOEUVRES` (the manoeuvre channel's action values).
+
+Compiled by ``setup.py`` (Cython, untyped: some 5% of the kinematic step, which must run some
+50 times faster than the JSBSim one); the same file runs interpreted without the build.
 """
 
 from __future__ import annotations
