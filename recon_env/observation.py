@@ -13,13 +13,20 @@ Fields (float32 unless noted; bearings are relative to the aircraft's heading, r
 - ``threats`` (K x 5): the K nearest known threats, nearest first, each row: known (1/0),
   airborne (1/0), bearing, range, level; ground sites are always known (briefed), enemy aircraft
   once within the aircraft's threat-warning range. Unused rows are zeros.
+
+:func:`observe` is compiled by ``setup.py`` (Cython, pure-Python mode: its arithmetic runs on
+C doubles), because it runs at every step and the kinematic step must run some 50 times
+faster than the JSBSim one. Without the build the same file runs interpreted, with the same
+float32 values bit for bit (``math.hypot`` stays Python's own).
 """
 
 from __future__ import annotations
 
 import math
 
+import cython
 import numpy as np
+from cython.cimports.libc.math import atan2
 from gymnasium import spaces
 
 from recon_env.geometry import bearing, distance, wrap_angle
@@ -29,6 +36,7 @@ MAX_RANGE = 2.0e6
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 OBS_FLOATS = 18  # own 6, waypoint, search_area, home 2 each, target 3, progress 3
+_hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
 
 
 def observation_space(max_threats: int) -> spaces.Dict:
@@ -58,65 +66,80 @@ def observation_space(max_threats: int) -> spaces.Dict:
 def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np.ndarray | int]:
     """Fill one blue aircraft's observation from a :class:`~recon_env.world.World`.
 
-    Every float is computed in Python and converted in one ``np.fromiter`` call; the Box fields
-    are views of that fresh buffer, so each call returns new arrays that share nothing with an
-    earlier observation.
+    Every float is written into one fresh float32 buffer (through a C view of it when
+    compiled); the Box fields are views of that buffer, so each call returns new arrays that
+    share nothing with an earlier observation.
     """
     sc, s = world.scenario, blue.state
-    e, n, hdg = s.east, s.north, s.heading
+    e: cython.double = s.east
+    n: cython.double = s.north
+    hdg: cython.double = s.heading
+    max_range: cython.double = MAX_RANGE
+    pi: cython.double = PI
+    two_pi: cython.double = TWO_PI
     # own: the clamps mirror min(max(x, lo), hi), NaN and signed zeros included
-    east = -MAX_RANGE if -MAX_RANGE > e else e
-    north = -MAX_RANGE if -MAX_RANGE > n else n
-    alt = s.altitude
+    east: cython.double = -max_range if -max_range > e else e
+    north: cython.double = -max_range if -max_range > n else n
+    alt: cython.double = s.altitude
     alt = 0.0 if 0.0 > alt else alt
-    speed = s.speed
+    speed: cython.double = s.speed
     speed = 0.0 if 0.0 > speed else speed
-    fuel = s.fuel_kg / sc.agent.fuel_kg
+    fuel_kg: cython.double = s.fuel_kg
+    full_kg: cython.double = sc.agent.fuel_kg
+    fuel: cython.double = fuel_kg / full_kg
     fuel = 0.0 if 0.0 > fuel else fuel
+    dwell: cython.double
+    transmit: cython.double
     if world.classified:
         dwell = 1.0
     else:
         dwell = sc.sensor.dwell_s
-        dwell = blue.dwell_s / (1e-9 if 1e-9 > dwell else dwell)
+        dwell_s: cython.double = blue.dwell_s
+        dwell = dwell_s / (1e-9 if 1e-9 > dwell else dwell)
         dwell = 1.0 if 1.0 < dwell else dwell
     if world.reported:
         transmit = 1.0
     else:
         transmit = sc.comms.transmit_s
-        transmit = blue.transmit_s / (1e-9 if 1e-9 > transmit else transmit)
+        transmit_s: cython.double = blue.transmit_s
+        transmit = transmit_s / (1e-9 if 1e-9 > transmit else transmit)
         transmit = 1.0 if 1.0 < transmit else transmit
-    elapsed = world.time / sc.limits.time_limit_s
-    values = [MAX_RANGE if MAX_RANGE < east else east, MAX_RANGE if MAX_RANGE < north else north,
-              30000.0 if 30000.0 < alt else alt, (hdg + PI) % TWO_PI - PI,
-              1000.0 if 1000.0 < speed else speed, 1.0 if 1.0 < fuel else fuel,
-              0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-              dwell, transmit, 1.0 if 1.0 < elapsed else elapsed]
-    # the points whose bearing (relative to the heading) and range fill values[slot:slot + 2]
+    time: cython.double = world.time
+    time_limit: cython.double = sc.limits.time_limit_s
+    elapsed: cython.double = time / time_limit
+    buf = np.zeros(OBS_FLOATS + 5 * max_threats, np.float32)
+    values: cython.float[::1] = buf
+    values[0] = max_range if max_range < east else east
+    values[1] = max_range if max_range < north else north
+    values[2] = 30000.0 if 30000.0 < alt else alt
+    values[3] = (hdg + pi) % two_pi - pi
+    values[4] = 1000.0 if 1000.0 < speed else speed
+    values[5] = 1.0 if 1.0 < fuel else fuel
+    values[15] = dwell
+    values[16] = transmit
+    values[17] = 1.0 if 1.0 < elapsed else elapsed
+    # bearing (relative to the heading) and range of each point fill values[slot:slot + 2]
     area, home, wps = sc.search_area, sc.home, sc.route.waypoints
-    points = [(8, area.east, area.north), (10, home.east, home.north)]
+    _bearing_range(values, 8, area.east, area.north, e, n, hdg)
+    _bearing_range(values, 10, home.east, home.north, e, n, hdg)
     if blue.waypoint < len(wps):
         wp = wps[blue.waypoint]
-        points.append((6, wp[0], wp[1]))
+        _bearing_range(values, 6, wp[0], wp[1], e, n, hdg)
     if world.detected:
-        points.append((12, *world.target))
+        target = world.target
+        _bearing_range(values, 12, target[0], target[1], e, n, hdg)
         values[14] = 1.0
     ranges, levels, threats = blue.ranges, blue.levels, world.threats
     rows = sorted([(ranges[i], i) for i, t in enumerate(threats)
                    if not t.is_air or ranges[i] <= warning_range])
-    slot = OBS_FLOATS + 2
+    slot: cython.Py_ssize_t = OBS_FLOATS
     for _, i in rows[:max_threats]:
         t = threats[i]
-        values += (1.0, 1.0 if t.is_air else 0.0, 0.0, 0.0, levels[i])
-        points.append((slot, t.east, t.north))
+        values[slot] = 1.0
+        values[slot + 1] = 1.0 if t.is_air else 0.0
+        _bearing_range(values, slot + 2, t.east, t.north, e, n, hdg)
+        values[slot + 4] = levels[i]
         slot += 5
-    atan2, hypot = math.atan2, math.hypot
-    for slot, te, tn in points:
-        de, dn = te - e, tn - n
-        values[slot] = (atan2(de, dn) - hdg + PI) % TWO_PI - PI  # as wrap_angle does
-        d = hypot(de, dn)
-        values[slot + 1] = MAX_RANGE if MAX_RANGE < d else d
-    values += (0.0,) * (OBS_FLOATS + 5 * max_threats - len(values))
-    buf = np.fromiter(values, np.float32, len(values))
     return {
         "own": buf[0:6],
         "flags": blue.flags.copy(),
@@ -128,6 +151,22 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         "progress": buf[15:18],
         "threats": buf[18:].reshape(max_threats, 5),
     }
+
+
+@cython.cfunc
+def _bearing_range(values: cython.float[::1], slot: cython.Py_ssize_t, te: cython.double,
+                   tn: cython.double, e: cython.double, n: cython.double,
+                   hdg: cython.double) -> cython.void:
+    """values[slot], values[slot + 1] = bearing relative to ``hdg``, clamped range of the point
+    ``te``, ``tn`` seen from ``e``, ``n``."""
+    pi: cython.double = PI
+    two_pi: cython.double = TWO_PI
+    max_range: cython.double = MAX_RANGE
+    de: cython.double = te - e
+    dn: cython.double = tn - n
+    values[slot] = (atan2(de, dn) - hdg + pi) % two_pi - pi  # as wrap_angle does
+    d: cython.double = _hypot(de, dn)
+    values[slot + 1] = max_range if max_range < d else d
 
 
 def red_observation_space(n_blue: int) -> spaces.Dict:
