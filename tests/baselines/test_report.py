@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from baselines.report import ExperimentError, load_experiment, main
+from baselines.report import ExperimentError, load_experiment, main, training_scenario
 
 TINY_GE = """
 [run]
@@ -74,7 +74,9 @@ def test_shipped_experiments_load(n):
 
     exp = load_experiment(f"experiment{n}")
     cfg = load_config(exp.ge_config)
-    assert cfg.fitness.scenarios == (f"scenario{n}",)
+    assert training_scenario(exp) == f"scenario{n}"
     assert exp.report == f"docs/experiments/experiment{n}.md"
-    train = set(cfg.evaluation.seeds(0))
+    e = cfg.evaluation
+    train = {k for g in range(cfg.run.generations + 1) for k in e.seeds(g)}
     assert not train & set(range(exp.eval_seeds))  # evaluated on seeds it never trained on
+    assert max(train | set(e.validation_seeds())) < 1000  # nor on the held-out variants
