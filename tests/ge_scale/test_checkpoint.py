@@ -21,7 +21,7 @@ RECON = """
 [run]
 seed = 3
 population = 10
-generations = 5
+generations = 12  # enough left after the signals even on a fast machine
 workers = 2
 [grammar]
 file = "recon"
