@@ -94,7 +94,9 @@ class EvaluationSection:
     generation and the ``validation_top`` best of the last population are evaluated on seeds
     ``validation_seed + k``; the best of them on those seeds is the run's result (a rotating,
     noisy training fitness is a poor judge of the final pick). ``validation_rule = "one_se"``
-    takes the simplest candidate within one standard error of that best instead.
+    takes the simplest candidate within one standard error of that best instead;
+    ``validation_flight_model`` flies the validation episodes on another flight model (e.g.
+    ``"jsbsim"`` after kinematic training: the pick must transfer).
     """
 
     episodes: int = 0
@@ -108,6 +110,7 @@ class EvaluationSection:
     validation_seed: int = 900
     validation_top: int = 10
     validation_rule: str = "best"  # or "one_se": the simplest within one standard error
+    validation_flight_model: str = ""  # rollout only; empty: the training flight model
 
     def last_seed(self, generations: int) -> int:
         """The highest seed a run of ``generations`` generations trains on."""
@@ -283,6 +286,9 @@ def validate(cfg: RunConfig) -> RunConfig:
            e.validation_episodes)
     _check(e.validation_top >= 1, p, "[evaluation] validation_top", ">= 1", e.validation_top)
     _one_of(p, "[evaluation] validation_rule", e.validation_rule, ("best", "one_se"))
+    _check(not e.validation_flight_model or isinstance(cfg.fitness, RolloutSection), p,
+           "[evaluation] validation_flight_model", 'empty unless [fitness] kind = "rollout"',
+           e.validation_flight_model)
     return cfg
 
 

@@ -277,7 +277,7 @@ class Evolution:
         return self.state
 
 
-    def validate(self) -> list[Individual]:
+    def validate(self, executor: Executor | None = None) -> list[Individual]:
         """The final pick on the validation seeds (:class:`~ge.config.EvaluationSection`).
 
         Candidates: every generation's champion and the ``validation_top`` best of the last
@@ -285,7 +285,8 @@ class Evolution:
         them there (``validation_rule = "best"``), or the simplest within one standard error of
         that best (``"one_se"``), becomes ``state.best`` (carrying its validation fitness).
         Returns the candidates with their validation fitness, the pick first (empty without
-        validation).
+        validation). ``executor`` (default: the run's) evaluates them, e.g. on another flight
+        model.
         """
         state, e = self.state, self.config.evaluation
         seeds, tie_break = e.validation_seeds(), self.config.selection.tie_break
@@ -302,7 +303,8 @@ class Evolution:
             if pop[i].valid:
                 best_of_last.add(pop[i].phenotype)
                 candidates.setdefault(pop[i].phenotype, pop[i])
-        fits, _ = self.evaluator.evaluate(list(candidates), seeds, {})
+        evaluator = Evaluator(executor or self.executor, self.evaluator.measure, False)
+        fits, _ = evaluator.evaluate(list(candidates), seeds, {})
         checked = [Individual(ind.genome, ind.phenotype, ind.used_codons, fit)
                    for ind, fit in zip(candidates.values(), fits, strict=True)]
         order = rank_order([i.fitness for i in checked], tie_break)

@@ -49,12 +49,25 @@ def build_fitness(cfg: RunConfig) -> FitnessFunction:
     return RolloutFitness.from_section(cfg.fitness)
 
 
+def _on_flight_model(cfg: RunConfig, flight_model: str) -> FitnessFunction:
+    other = dataclasses.replace(cfg.fitness, flight_model=flight_model)
+    return build_fitness(dataclasses.replace(cfg, fitness=other))
+
+
 def build_refine_fitness(cfg: RunConfig) -> FitnessFunction | None:
     """Multi-fidelity: the rollout fitness on ``refine_flight_model`` (None if not asked)."""
     if cfg.evaluation.refine_top == 0 or not isinstance(cfg.fitness, RolloutSection):
         return None
-    refine = dataclasses.replace(cfg.fitness, flight_model=cfg.fitness.refine_flight_model)
-    return build_fitness(dataclasses.replace(cfg, fitness=refine))
+    return _on_flight_model(cfg, cfg.fitness.refine_flight_model)
+
+
+def build_validation_fitness(cfg: RunConfig) -> FitnessFunction | None:
+    """The rollout fitness on ``validation_flight_model`` (None: validate with the training
+    fitness)."""
+    e = cfg.evaluation
+    if not (e.validation_flight_model and e.validation_episodes):
+        return None
+    return _on_flight_model(cfg, e.validation_flight_model)
 
 
 def _fidelities(cfg: RunConfig) -> tuple[str, str]:
@@ -106,7 +119,15 @@ def run_evolution(
 
         state = evolution.run(on_generation)
         checkpoints.flush()
-        validated = evolution.validate()
+        validation_fitness = build_validation_fitness(cfg)
+        if validation_fitness is None:
+            validated = evolution.validate()
+        else:
+            validator = build_executor(cfg, validation_fitness)
+            try:
+                validated = evolution.validate(validator)
+            finally:
+                validator.close()
     except KeyboardInterrupt:
         checkpoints.flush()
         raise
@@ -123,6 +144,10 @@ def run_evolution(
     plot = plot_history(state.history, out / "progress.png",
                         title=f"{Path(cfg.path).stem}, seed {cfg.run.seed}")
     return RunResult(state, best, summary, out, plot)
+
+
+def _model_note(flight_model: str) -> str:
+    return f" ({flight_model})" if flight_model else ""
 
 
 def _short(x: float | None) -> str:
@@ -147,7 +172,9 @@ def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction,
         "cache_hits": sum(h["cache_hits"] + h["duplicates"] for h in history),
         "requests": sum(h["requests"] for h in history),
         "wall_time": sum(h["wall_time"] for h in history),
-        "selected_on": f"validation seeds {seeds[0]}-{seeds[-1]}" if validated else "training",
+        "selected_on": (f"validation seeds {seeds[0]}-{seeds[-1]}"
+                        f"{_model_note(cfg.evaluation.validation_flight_model)}"
+                        if validated else "training"),
     }
     if validated:
         summary["validation"] = [

@@ -224,3 +224,12 @@ def test_one_se_rule_picks_the_simplest_candidate_near_the_best(rule):
     assert lengths[0] == (min(lengths) if rule == "one_se" else max(lengths))
     assert sorted(lengths[1:], reverse=True) == lengths[1:]  # the rest by value
     assert evolution.state.best is checked[0]
+
+
+def test_validation_runs_on_the_executor_it_is_given():
+    training, other = ShortOnValidation(), ShortOnValidation()
+    evolution = Evolution(config(evaluation={"episodes": 1, "validation_episodes": 2}), training)
+    evolution.run()
+    checked = evolution.validate(SerialExecutor(other))
+    assert {p for p, _ in other.calls} == {c.phenotype for c in checked}
+    assert not [s for _, s in training.calls if s == (900, 901)]

@@ -118,3 +118,20 @@ def test_a_variant_run_picks_its_tree_on_validation_variants(tmp_path):
     scenarios = {e["scenario"] for e in result.best.fitness.extra["episodes"]}
     assert scenarios == {"scenario1~900", "scenario1~901"}
     assert "pruned" in summary["tree"]
+
+
+def test_validation_flight_model_builds_the_same_fitness_on_that_model():
+    from ge.config import ConfigError
+    from ge.run import build_validation_fitness
+
+    data = {"grammar": {"file": "recon"}, "fitness": {"kind": "rollout",
+                                                       "scenarios": ["scenario2~*"]},
+            "evaluation": {"episodes": 1, "validation_episodes": 3,
+                           "validation_flight_model": "jsbsim"}}
+    validation = build_validation_fitness(parse_config(data, "v.toml"))
+    assert (validation.flight_model, validation.scenarios) == ("jsbsim", ("scenario2~*",))
+    data["evaluation"]["validation_flight_model"] = ""
+    assert build_validation_fitness(parse_config(data, "v.toml")) is None
+    with pytest.raises(ConfigError, match="validation_flight_model must be empty unless"):
+        parse_config({"grammar": {"file": "santafe"}, "evaluation": {
+            "validation_flight_model": "jsbsim"}}, "ant.toml")
