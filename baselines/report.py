@@ -195,8 +195,8 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
     plot = plot_runs(runs, path.with_name(f"{exp.name}_progress.png"), exp.title)
     summaries = [json.loads((r / "summary.json").read_text()) for r in runs]
     evolved = [load_entry(str(r)).name for r in runs]
-    best_i = max(range(len(runs)), key=lambda i: next(
-        (r["success_rate"], r["mean_score"]) for r in rows
+    best_i = max(range(len(runs)), key=lambda i: next(  # as the verdict ranks: fewer nodes on ties
+        (r["success_rate"], -r["complexity"], r["mean_score"]) for r in rows
         if r["tree"] == evolved[i] and "held-out" not in r["scenario"]))
     best_text = load_entry(str(runs[best_i])).text
     base_text = load_tree(exp.baselines[0])
