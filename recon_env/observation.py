@@ -88,22 +88,8 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
     full_kg: cython.double = sc.agent.fuel_kg
     fuel: cython.double = fuel_kg / full_kg
     fuel = 0.0 if 0.0 > fuel else fuel
-    dwell: cython.double
-    transmit: cython.double
-    if world.classified:
-        dwell = 1.0
-    else:
-        dwell = sc.sensor.dwell_s
-        dwell_s: cython.double = blue.dwell_s
-        dwell = dwell_s / (1e-9 if 1e-9 > dwell else dwell)
-        dwell = 1.0 if 1.0 < dwell else dwell
-    if world.reported:
-        transmit = 1.0
-    else:
-        transmit = sc.comms.transmit_s
-        transmit_s: cython.double = blue.transmit_s
-        transmit = transmit_s / (1e-9 if 1e-9 > transmit else transmit)
-        transmit = 1.0 if 1.0 < transmit else transmit
+    dwell: cython.double = _fraction(world.classified, blue.dwell_s, sc.sensor.dwell_s)
+    transmit: cython.double = _fraction(world.reported, blue.transmit_s, sc.comms.transmit_s)
     time: cython.double = world.time
     time_limit: cython.double = sc.limits.time_limit_s
     elapsed: cython.double = time / time_limit
@@ -151,6 +137,15 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         "progress": buf[15:18],
         "threats": buf[18:].reshape(max_threats, 5),
     }
+
+
+@cython.cfunc
+def _fraction(done: cython.bint, have: cython.double, need: cython.double) -> cython.double:
+    """Progress of a timed task: 1 once done, else ``have / need`` capped at 1."""
+    if done:
+        return 1.0
+    f: cython.double = have / (1e-9 if 1e-9 > need else need)
+    return 1.0 if 1.0 < f else f
 
 
 @cython.cfunc
