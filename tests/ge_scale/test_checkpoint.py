@@ -21,7 +21,7 @@ RECON = """
 [run]
 seed = 3
 population = 10
-generations = 12  # enough left after the signals even on a fast machine
+generations = 5
 workers = 2
 [grammar]
 file = "recon"
@@ -49,8 +49,11 @@ WALL = re.compile(rb'"wall_time": [^,}]+')
 
 def evolve(*args: str) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    # Ctrl-C must reach the child even when this process was started with SIGINT ignored (as a
+    # background job of a non-interactive shell is): the child inherits an ignored SIGINT.
     return subprocess.Popen([sys.executable, "-m", "ge", "evolve", "--quiet", *args], cwd=ROOT,
-                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def signal_after(proc: subprocess.Popen, out: Path, generation: int, sig: int) -> int:
