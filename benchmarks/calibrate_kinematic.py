@@ -6,8 +6,8 @@ Flies ``JSBSimFlightModel`` (60 Hz) through steady manoeuvres and prints, per al
 sustained turn rate at the autopilot's bank limit (with the bank it reached and whether
 the speed held), climb and descent rates, the level-flight speed range, the acceleration
 and deceleration between 160 and 290 m/s, and the fuel burn in level flight against speed
-and in a climb. Every figure is an average over a settled window, not a peak. About 20 s
-of wall time.
+and altitude (printed as the kinematic model's burn table) and in a climb. Every figure is
+an average over a settled window, not a peak. About 10 s of wall time.
 """
 
 from __future__ import annotations
@@ -21,6 +21,8 @@ from recon_env.flight.jsbsim_model import JSBSimFlightModel
 
 ALTITUDES = (150.0, 3000.0, 6000.0, 9000.0)
 SPEEDS = (150.0, 200.0, 250.0, 300.0)
+BURN_ALTITUDES = tuple(1500.0 * i for i in range(9))  # flown at 150 m for the 0 m row
+BURN_SPEEDS = tuple(150.0 + 25.0 * j for j in range(7))
 G = 9.80665
 
 
@@ -151,9 +153,18 @@ def main() -> None:
         down = acceleration(model, alt, 290.0, 160.0, fuel)
         print(f"  {alt:6.0f} m: {up:+5.1f} m/s^2, {down:+5.1f} m/s^2")
     print("\nFuel burn, level flight (kg/s):")
-    print("  " + " " * 8 + "".join(f"{v:8.0f}" for v in SPEEDS) + "  m/s")
-    for alt in ALTITUDES:
-        print(f"  {alt:6.0f} m" + "".join(f"{burn(model, alt, v, fuel):8.3f}" for v in SPEEDS))
+    print("  " + " " * 8 + "".join(f"{v:8.0f}" for v in BURN_SPEEDS) + "  m/s")
+    rows = []
+    for alt in BURN_ALTITUDES:
+        rows.append([burn(model, max(alt, 150.0), v, fuel) for v in BURN_SPEEDS])
+        print(f"  {max(alt, 150.0):6.0f} m" + "".join(f"{b:8.3f}" for b in rows[-1]))
+    rows[0] = [a + (a - b) / 9.0 for a, b in zip(rows[0], rows[1], strict=True)]  # 150 m -> 0 m
+    print("\nAs Envelope.burn_table_kg_s (rows 0, 1500, ... 12000 m; the 0 m row extrapolated")
+    print("  linearly from 150 m through 1500 m; columns 150, 175, ... 300 m/s):")
+    print("    (")
+    for row in rows:
+        print("        (" + ", ".join(f"{b:.3f}" for b in row) + "),")
+    print("    )")
     print(
         "\nFuel burn climbing (kg/s) at 220 m/s from 1000 m to 6000 m: "
         f"{burn(model, 1000.0, 220.0, fuel, climb_to=6000.0):.3f}"

@@ -1,9 +1,10 @@
 """Point-mass flight model with an F-16-like envelope: the fast default backend.
 
 Heading, altitude and speed follow their setpoints through first-order laws limited by the
-envelope (turn rate at the bank limit, climb and descent rates, acceleration); fuel burn grows
-with speed and climb. Integration is explicit at ``physics_hz`` inside :meth:`advance`, on
-local floats (numpy's per-call overhead on 3-vectors would cost more than the arithmetic).
+envelope (turn rate at the bank limit, climb and descent rates, acceleration); fuel burn
+follows a speed x altitude table measured on the JSBSim F-16, plus a term for climbing.
+Integration is explicit at ``physics_hz`` inside :meth:`advance`, on local floats (numpy's
+per-call overhead on 3-vectors would cost more than the arithmetic).
 
 Compiled by ``setup.py`` (Cython, pure-Python mode: the annotations below make the substep
 loop C doubles with libm calls), because the kinematic step must run some 50 times faster than
@@ -14,10 +15,11 @@ same floats bit for bit (same operations in the same order; ``%`` keeps Python's
 from __future__ import annotations
 
 import math
+from array import array
 from dataclasses import dataclass
 
 import cython
-from cython.cimports.libc.math import atan, cos, sin, sqrt
+from cython.cimports.libc.math import atan, cos, floor, sin, sqrt
 
 from recon_env.flight.base import AircraftState, Setpoint, StartState
 from recon_env.geometry import wrap_angle
@@ -31,12 +33,14 @@ TWO_PI = 2.0 * math.pi
 class Envelope:
     """Performance limits of the point-mass aircraft (SI units).
 
-    Defaults follow the JSBSim F-16 flown by our autopilot at 3000 m, measured by
+    Defaults follow the JSBSim F-16 flown by our autopilot, measured by
     ``benchmarks/calibrate_kinematic.py`` (figures in docs/jsbsim.md): level speeds 100-400 m/s,
     60 deg bank limit, climb 57 m/s, descent about 45 m/s at cruise, acceleration 8 m/s^2 and
-    deceleration 2 m/s^2, level burn 0.29 / 0.35 / 0.43 kg/s at 150 / 200 / 250 m/s (fitted by
-    idle + k v^2 through 0.38 kg/s at 220 m/s; it under-reads near 300 m/s) and 0.009 kg/s
-    more per m/s of climb.
+    deceleration 2 m/s^2 (at 3000 m), and the level-flight fuel burn as a table: rows every
+    ``burn_altitude_step`` m from 0 m, columns every ``burn_speed_step`` m/s from
+    ``burn_speed_min``, interpolated bilinearly (altitude clamped to the rows, speed extrapolated
+    along the edge columns), plus 0.009 kg/s per m/s of climb. Burn falls with altitude (0.44 kg/s
+    at 200 m/s near the ground, 0.24 at 9000 m) and rises steeply near 300 m/s.
     """
 
     min_speed: float = 100.0
@@ -49,10 +53,30 @@ class Envelope:
     heading_gain: float = 1.0
     altitude_gain: float = 0.1
     speed_gain: float = 0.5
-    burn_idle_kg_s: float = 0.2
-    burn_at_ref_kg_s: float = 0.38
-    burn_ref_speed: float = 220.0
+    burn_table_kg_s: tuple[tuple[float, ...], ...] = (
+        (0.350, 0.391, 0.440, 0.492, 0.570, 0.695, 0.984),
+        (0.316, 0.351, 0.391, 0.435, 0.486, 0.596, 0.853),
+        (0.285, 0.313, 0.346, 0.382, 0.425, 0.517, 0.736),
+        (0.262, 0.284, 0.309, 0.338, 0.372, 0.472, 0.637),
+        (0.275, 0.257, 0.276, 0.298, 0.325, 0.430, 0.575),
+        (0.285, 0.243, 0.254, 0.273, 0.298, 0.399, 0.522),
+        (0.290, 0.258, 0.240, 0.261, 0.292, 0.369, 0.472),
+        (0.303, 0.267, 0.247, 0.247, 0.278, 0.343, 0.429),
+        (0.321, 0.279, 0.264, 0.254, 0.264, 0.314, 0.383),
+    )
+    burn_altitude_step: float = 1500.0
+    burn_speed_min: float = 150.0
+    burn_speed_step: float = 25.0
     burn_per_climb_kg_s_per_mps: float = 0.009
+
+    def __post_init__(self) -> None:
+        rows = self.burn_table_kg_s
+        if len(rows) < 2 or any(len(r) != len(rows[0]) for r in rows) or len(rows[0]) < 2:
+            raise ValueError("Envelope.burn_table_kg_s must be a rectangular table, at least 2x2")
+        if not all(b > 0.0 for r in rows for b in r):
+            raise ValueError("Envelope.burn_table_kg_s must hold positive burn rates")
+        if self.burn_altitude_step <= 0.0 or self.burn_speed_step <= 0.0:
+            raise ValueError("Envelope.burn_altitude_step and burn_speed_step must be positive")
 
 
 class KinematicFlightModel:
@@ -63,6 +87,7 @@ class KinematicFlightModel:
             raise ValueError(f"physics_hz must be positive, got {physics_hz}")
         self.physics_hz = physics_hz
         self.envelope = envelope or Envelope()
+        self._burn = array("d", [b for row in self.envelope.burn_table_kg_s for b in row])
         self.state = AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0)
         self.fault: str | None = None
 
@@ -87,8 +112,6 @@ class KinematicFlightModel:
         v: cython.double = s.speed
         fuel: cython.double = s.fuel_kg
         v_cmd: cython.double = min(max(setpoint.speed, env.min_speed), env.max_speed)
-        burn_k: cython.double = (env.burn_at_ref_kg_s - env.burn_idle_kg_s) \
-            / env.burn_ref_speed ** 2
         # The loop is the hot path: locals only, and each min(max(x, lo), hi) is written as the
         # two conditionals it means (same result for NaN and signed zeros), so the arithmetic
         # is the same operations in the same order as the plain formulas.
@@ -105,8 +128,18 @@ class KinematicFlightModel:
         max_climb: cython.double = env.max_climb_rate
         min_accel: cython.double = -env.max_decel
         max_accel: cython.double = env.max_accel
-        burn_idle: cython.double = env.burn_idle_kg_s
+        burn: cython.double[:] = self._burn
+        cols: cython.Py_ssize_t = len(env.burn_table_kg_s[0])
+        top_row: cython.Py_ssize_t = len(env.burn_table_kg_s) - 2
+        alt_step: cython.double = env.burn_altitude_step
+        speed_min: cython.double = env.burn_speed_min
+        speed_step: cython.double = env.burn_speed_step
         burn_climb: cython.double = env.burn_per_climb_kg_s_per_mps
+        x: cython.double
+        y: cython.double
+        i: cython.Py_ssize_t
+        j: cython.Py_ssize_t
+        k: cython.Py_ssize_t
         turn: cython.double = 0.0
         climb: cython.double = 0.0
         max_turn: cython.double
@@ -139,7 +172,29 @@ class KinematicFlightModel:
             north += ground * cos(hdg) * dt
             alt += climb * dt
             v += accel * dt
-            fuel -= (burn_idle + burn_k * v * v + burn_climb * (0.0 if 0.0 > climb else climb)) * dt
+            # Bilinear in the burn table: altitude clamped to its rows, speed extrapolated.
+            x = alt / alt_step
+            i = cython.cast(cython.Py_ssize_t, floor(x))
+            if i < 0:
+                i = 0
+            if i > top_row:
+                i = top_row
+            x -= i
+            if x < 0.0:
+                x = 0.0
+            if x > 1.0:
+                x = 1.0
+            y = (v - speed_min) / speed_step
+            j = cython.cast(cython.Py_ssize_t, floor(y))
+            if j < 0:
+                j = 0
+            if j > cols - 2:
+                j = cols - 2
+            y -= j
+            k = i * cols + j
+            fuel -= ((1.0 - x) * (burn[k] + y * (burn[k + 1] - burn[k]))
+                     + x * (burn[k + cols] + y * (burn[k + cols + 1] - burn[k + cols]))
+                     + burn_climb * (0.0 if 0.0 > climb else climb)) * dt
         if fuel <= 0.0:
             fuel, self.fault = 0.0, "fuel_out"
         if alt <= 0.0:

@@ -1,0 +1,62 @@
+"""The kinematic model burns fuel like the JSBSim F-16 it was calibrated on.
+
+Both models fly the same steady level legs and a climb; the kinematic burn must stay within
+a few per cent of JSBSim's at altitudes and speeds between the table's measured points too,
+so a tree that trades altitude for endurance behaves alike on both flight models.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from recon_env.flight.base import Setpoint
+from recon_env.flight.kinematic import Envelope, KinematicFlightModel
+
+from .conftest import _start_state
+
+
+def _burn(model, altitude: float, speed: float, climb_to: float | None = None) -> float:
+    """kg/s over 60 s (20 s when climbing) after settling."""
+    model.reset(_start_state(altitude=altitude, speed=speed))
+    setpoint = Setpoint(0.0, altitude if climb_to is None else climb_to, speed)
+    settle, window = (60, 60) if climb_to is None else (10, 20)
+    for _ in range(settle):
+        model.advance(setpoint, 1.0)
+    before = model.state.fuel_kg
+    for _ in range(window):
+        model.advance(setpoint, 1.0)
+    assert model.fault is None
+    return (before - model.state.fuel_kg) / window
+
+
+@pytest.mark.parametrize(
+    ("altitude", "speed"),
+    [(800.0, 210.0), (3000.0, 220.0), (5200.0, 190.0), (8200.0, 240.0), (11000.0, 265.0)],
+)
+def test_level_burn_matches_jsbsim_between_table_points(model, altitude, speed):
+    kinematic = _burn(KinematicFlightModel(), altitude, speed)
+    assert kinematic == pytest.approx(_burn(model, altitude, speed), rel=0.04)
+
+
+def test_burn_falls_with_altitude_as_in_jsbsim(model):
+    low, high = (_burn(KinematicFlightModel(), a, 220.0) for a in (1000.0, 9000.0))
+    assert high < 0.7 * low
+    assert high / low == pytest.approx(_burn(model, 9000.0, 220.0) / _burn(model, 1000.0, 220.0),
+                                       rel=0.04)
+
+
+def test_climb_burn_matches_jsbsim(model):
+    kinematic = _burn(KinematicFlightModel(), 1000.0, 220.0, climb_to=6000.0)
+    assert kinematic == pytest.approx(_burn(model, 1000.0, 220.0, climb_to=6000.0), rel=0.1)
+
+
+@pytest.mark.parametrize(
+    ("change", "words"),
+    [({"burn_table_kg_s": ((0.3, 0.4),)}, "rectangular"),
+     ({"burn_table_kg_s": ((0.3, 0.4), (0.3,))}, "rectangular"),
+     ({"burn_table_kg_s": ((0.3, 0.4), (0.3, 0.0))}, "positive"),
+     ({"burn_speed_step": 0.0}, "burn_speed_step")],
+)
+def test_bad_burn_tables_are_refused(change, words):
+    with pytest.raises(ValueError, match=words):
+        Envelope(**change)
