@@ -4,7 +4,9 @@
         --scenarios scenario1 scenario3 --seeds 30 --flight-models kinematic --out results/cmp
 
 Trees are shipped baseline names, tree files (bt text form) or ge run folders (their
-``summary.json``: the simplified and pruned best tree). Scenarios are built-in names or TOML
+``summary.json``: the simplified and pruned best tree); ``ppo:FOLDER`` (or a path to its
+``model.zip``) is a policy trained by :mod:`baselines.ppo` (needs stable-baselines3), flown on the
+same episodes, with "-" for nodes and depth. Scenarios are built-in names or TOML
 paths; ``--heldout N`` adds N held-out variants of each (:mod:`recon_env.variants`). Every tree
 plays the same seeds. Episodes run in a process pool with one warm env per worker and
 (scenario, flight model). Writes ``compare.md`` and ``compare.csv`` and prints the Markdown.
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import importlib.util
 import json
 import math
 import os
@@ -26,7 +29,7 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import bt
 import recon_env
@@ -39,16 +42,36 @@ OUTCOME_COLUMNS = ("success", "shot_down", "crashed", "fuel_out", "timeout")
 Z95 = 1.959963984540054
 
 
+PPO_PREFIX = "ppo:"
+
+
 @dataclass(frozen=True)
 class Entry:
-    """A tree to compare: display name and text."""
+    """What to compare, with its display name: a tree (its text) or a PPO run folder."""
 
     name: str
-    text: str
+    text: str = ""
+    ppo: str = ""  # a baselines.ppo run folder (then text is empty)
+
+
+def ppo_entry(spec: str) -> Entry:
+    """``ppo:FOLDER``, ``ppo:FOLDER/model.zip`` or ``FOLDER/model.zip``: a baselines.ppo run."""
+    path = Path(spec.removeprefix(PPO_PREFIX))
+    folder = path.parent if path.suffix == ".zip" else path
+    if not (folder / "model.zip").is_file() or not (folder / "ppo.json").is_file():
+        raise FileNotFoundError(f"{spec}: expected a baselines.ppo run folder (model.zip, "
+                                f"ppo.json) or its model.zip")
+    if importlib.util.find_spec("stable_baselines3") is None:
+        raise ModuleNotFoundError(f"{spec}: PPO entries need stable-baselines3 (pip install "
+                                  f"torch==2.13.0, then stable-baselines3)")
+    return Entry(f"{folder.name} (PPO)", ppo=str(folder))
 
 
 def load_entry(spec: str) -> Entry:
-    """A shipped tree name, a tree file, or a ge run folder (its best tree, pruned)."""
+    """A shipped tree name, a tree file, a ge run folder (its best tree, pruned) or a PPO run
+    (:func:`ppo_entry`)."""
+    if spec.startswith(PPO_PREFIX) or spec.endswith(".zip"):
+        return ppo_entry(spec)
     path = Path(spec)
     if path.is_dir():
         summary_file = path / "summary.json"
@@ -71,27 +94,72 @@ def wilson(successes: int, n: int) -> tuple[float, float]:
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-_FLYERS: dict[str, RolloutFitness] = {}  # one per flight model, warm envs per scenario
-_TREES: dict[str, bt.Tree] = {}
+class Policy(Protocol):
+    """An ``obs -> action`` policy with a ``reset()`` at the start of every episode."""
+
+    def reset(self) -> None: ...
+
+    def __call__(self, obs: Any) -> Any: ...
 
 
-def play(text: str, scenario: Scenario, flight_model: str, seed: int) -> dict[str, Any]:
-    """One episode of a tree; its ``info["mission"]`` record. Envs stay warm per process."""
-    flyer = _FLYERS.setdefault(flight_model, RolloutFitness(flight_model=flight_model))
-    if text not in _TREES:
-        _TREES[text] = bt.parse(text, recon_env.vocabulary())
-    info, *_ = flyer.play(_TREES[text], scenario, seed)
+class PolicyRollout(RolloutFitness):
+    """The rollout fitness's episode, also for a :class:`Policy` that is not a tree.
+
+    TODO(ge): this is ``RolloutFitness.play`` with one more line (trees become a BTPolicy,
+    policies fly as they are); once ge.rollout's ``play`` takes a policy too, drop the class.
+    """
+
+    def play(self, tree: bt.Tree | Policy, scenario: Any, seed: int,
+             trace: bt.Trace | None = None) -> tuple[dict[str, Any], int, float, bool]:
+        """Fly one episode of a tree or policy: its last ``info``, steps, return, truncation."""
+        env = self.env(scenario)
+        policy = (bt.BTPolicy(tree, env.unwrapped.vocabulary, trace)
+                  if isinstance(tree, bt.Node) else tree)
+        policy.reset()
+        obs, info = env.reset(seed=seed)
+        steps, ret = 0, 0.0
+        while True:
+            obs, reward, terminated, truncated, info = env.step(policy(obs))
+            steps += 1
+            ret += float(reward)
+            if terminated or truncated:
+                return info, steps, ret, truncated
+
+
+_FLYERS: dict[str, PolicyRollout] = {}  # one per flight model, warm envs per scenario
+_DECIDERS: dict[str, bt.Tree | Policy] = {}  # parsed trees and loaded PPO policies
+
+
+def _decider(entry: Entry) -> bt.Tree | Policy:
+    key = entry.ppo or entry.text
+    if key not in _DECIDERS:
+        if entry.ppo:
+            from baselines.ppo import PPOPolicy  # torch only where a PPO entry flies
+
+            _DECIDERS[key] = PPOPolicy(entry.ppo)
+        else:
+            _DECIDERS[key] = bt.parse(entry.text, recon_env.vocabulary())
+    return _DECIDERS[key]
+
+
+def play(subject: str | Entry, scenario: Scenario, flight_model: str, seed: int
+         ) -> dict[str, Any]:
+    """One episode of a tree (its text) or entry; its ``info["mission"]`` record. Envs, trees
+    and policies stay warm per process."""
+    entry = subject if isinstance(subject, Entry) else Entry("", subject)
+    flyer = _FLYERS.setdefault(flight_model, PolicyRollout(flight_model=flight_model))
+    info, *_ = flyer.play(_decider(entry), scenario, seed)
     return info["mission"]
 
 
-def _task(args: tuple[str, Scenario, str, int]) -> dict[str, Any]:
+def _task(args: tuple[Entry, Scenario, str, int]) -> dict[str, Any]:
     return play(*args)
 
 
 def summarise(entry: Entry, scenario: str, flight_model: str,
               missions: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    """One table row from the episodes of one tree on one scenario and flight model."""
-    tree = bt.parse(entry.text, recon_env.vocabulary(), source=entry.name)
+    """One table row from the episodes of one entry on one scenario and flight model
+    (complexity and depth None for a PPO policy)."""
     n = len(missions)
     outcomes = Counter(m["outcome"] for m in missions)
     scores = [m["score"] for m in missions]
@@ -106,16 +174,19 @@ def summarise(entry: Entry, scenario: str, flight_model: str,
     }
     for level in ("detected", "tracked", "engaged"):
         row[f"exposure_{level}_s"] = statistics.fmean(m["exposure_s"][level] for m in missions)
-    row["complexity"], row["depth"] = bt.complexity(tree), bt.depth(tree)
+    row["complexity"] = row["depth"] = None
+    if not entry.ppo:
+        tree = bt.parse(entry.text, recon_env.vocabulary(), source=entry.name)
+        row["complexity"], row["depth"] = bt.complexity(tree), bt.depth(tree)
     return row
 
 
 def compare(entries: Sequence[Entry], scenarios: Sequence[tuple[str, Scenario]],
             seeds: Sequence[int], flight_models: Sequence[str], workers: int = 1
             ) -> list[dict[str, Any]]:
-    """Play every tree on every (scenario, flight model, seed); one row per tree, scenario
+    """Play every entry on every (scenario, flight model, seed); one row per entry, scenario
     label and flight model (scenarios sharing a label, such as held-out variants, are pooled)."""
-    tasks = [(e.text, sc, fm, seed) for e in entries for fm in flight_models
+    tasks = [(e, sc, fm, seed) for e in entries for fm in flight_models
              for _, sc in scenarios for seed in seeds]
     if workers > 1:
         with ProcessPoolExecutor(workers) as pool:
@@ -134,6 +205,10 @@ def compare(entries: Sequence[Entry], scenarios: Sequence[tuple[str, Scenario]],
     return rows
 
 
+def _cell(value: Any) -> str:
+    return "-" if value is None else str(value)
+
+
 def to_markdown(rows: Sequence[dict[str, Any]]) -> str:
     """The comparison table in Markdown."""
     head = ("| tree | scenario | model | n | success (95 % CI) | score +/- CI | success / shot "
@@ -146,7 +221,7 @@ def to_markdown(rows: Sequence[dict[str, Any]]) -> str:
             f"| {r['mean_score']:.2f} +/- {r['score_ci']:.2f} "
             f"| {' / '.join(str(r['n_' + k]) for k in OUTCOME_COLUMNS)} "
             f"| {r['exposure_detected_s']:.0f} / {r['exposure_tracked_s']:.0f} / "
-            f"{r['exposure_engaged_s']:.0f} | {r['complexity']} | {r['depth']} |")
+            f"{r['exposure_engaged_s']:.0f} | {_cell(r['complexity'])} | {_cell(r['depth'])} |")
     return "\n".join(lines) + "\n"
 
 
@@ -178,7 +253,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m baselines.compare",
                                  description="Compare behaviour trees on recon scenarios.")
     ap.add_argument("--trees", nargs="+", default=["baseline"],
-                    help="shipped tree names, .bt files or ge run folders")
+                    help="shipped tree names, .bt files, ge run folders or ppo:FOLDER")
     ap.add_argument("--scenarios", nargs="+", default=recon_env.list_scenarios())
     ap.add_argument("--seeds", type=int, default=30, help="episodes per cell: seeds 0..N-1")
     ap.add_argument("--first-seed", type=int, default=0)
