@@ -1,0 +1,110 @@
+"""PPO reference point: training stays on training seeds, runs are reproducible, and compare
+flies a trained policy on the same episodes as the trees."""
+
+from __future__ import annotations
+
+import zipfile
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+pytest.importorskip("torch")
+pytest.importorskip("stable_baselines3")
+
+from baselines import load_tree  # noqa: E402
+from baselines.compare import Entry, compare, load_entry, main, scenario_list  # noqa: E402
+from baselines.ppo import (  # noqa: E402
+    VALIDATION_SEED,
+    PPOPolicy,
+    RotatingScenario,
+    TrainingSeedError,
+    train,
+    training_seeds,
+)
+
+TINY = {"rollout_steps": 128, "batch_size": 64, "n_epochs": 2}
+
+
+def tiny_run(path, seed=0):
+    return train("scenario3~*", 256, seed, path, n_envs=2, hyperparameters=TINY)
+
+
+def weights(folder):
+    return zipfile.ZipFile(folder / "model.zip").read("policy.pth")
+
+
+@pytest.mark.parametrize("first", [VALIDATION_SEED, 950, 1000, 899, -1])
+def test_training_refuses_validation_and_heldout_seeds(tmp_path, first):
+    with pytest.raises(TrainingSeedError, match="--first-seed.*never trained on"):
+        train("scenario3~*", 256, 0, tmp_path / "run", n_envs=2, first_seed=first,
+              hyperparameters=TINY)
+    assert not (tmp_path / "run").exists()
+
+
+def test_training_seeds_split_the_training_range():
+    copies = training_seeds(10, 4)
+    flat = sorted(s for c in copies for s in c)
+    assert flat == list(range(10, VALIDATION_SEED)) and copies[1][:2] == [11, 15]
+
+
+def test_rotating_scenario_plays_ge_cases_in_turn():
+    env = RotatingScenario("scenario3~*", [5, 6])
+    got = [env.reset(seed=123)[0] for _ in range(3)]  # the schedule, not reset's seed, rules
+    direct = gym.make("Recon-v0", scenario="scenario3~5").reset(seed=5)[0]
+    assert all(np.array_equal(got[0][k], direct[k]) for k in direct)
+    assert not np.array_equal(got[0]["search_area"], got[1]["search_area"])
+    assert all(np.array_equal(got[0][k], got[2][k]) for k in direct)  # wrapped around
+    env.close()
+
+
+def test_same_seed_same_model_and_same_evaluation(tmp_path):
+    a, b, c = (tiny_run(tmp_path / n, seed) for n, seed in (("a", 0), ("b", 0), ("c", 1)))
+    assert a["env_steps"] == 256 and a["versions"]["torch"].startswith("2.13.0")
+    assert weights(tmp_path / "a") == weights(tmp_path / "b") != weights(tmp_path / "c")
+    scenarios = scenario_list(["scenario3"], heldout=1)
+    rows = [compare([load_entry(f"ppo:{tmp_path / n}")], scenarios, [0, 1], ["kinematic"])
+            for n in ("a", "b")]
+    assert [r["tree"] for r in rows[0]] == ["a (PPO)"] * 2 and rows[0][1]["episodes"] == 2
+    assert [{**r, "tree": ""} for r in rows[0]] == [{**r, "tree": ""} for r in rows[1]]
+
+
+def test_policy_acts_in_the_behaviour_space_deterministically(tmp_path):
+    tiny_run(tmp_path / "run")
+    policy = PPOPolicy(tmp_path / "run")
+    env = gym.make("Recon-v0", scenario="scenario3")
+    obs, _ = env.reset(seed=0)
+    policy.reset()
+    action = policy(obs)
+    assert env.action_space.contains(action) and np.array_equal(action, policy(obs))
+    env.step(action)
+
+
+def test_compare_gives_ppo_a_row_beside_the_trees(tmp_path, capsys):
+    tiny_run(tmp_path / "run")
+    assert load_entry(str(tmp_path / "run" / "model.zip")) == load_entry(
+        f"ppo:{tmp_path / 'run'}")
+    main(["--trees", "baseline", f"ppo:{tmp_path / 'run'}", "--scenarios", "scenario3",
+          "--heldout", "2", "--seeds", "2", "--workers", "1", "--out", str(tmp_path / "out")])
+    md = (tmp_path / "out" / "compare.md").read_text()
+    ppo_rows = [line for line in md.splitlines() if line.startswith("| run (PPO) |")]
+    assert len(ppo_rows) == 2 and ppo_rows[1].endswith("| - | - |")
+    assert "| scenario3 held-out (x2) | kinematic | 4 |" in ppo_rows[1]
+    assert "| baseline | scenario3 |" in md and "written:" in capsys.readouterr().out
+
+
+def test_ppo_and_tree_entries_mix_in_one_pool(tmp_path):
+    tiny_run(tmp_path / "run")
+    entries = [Entry("baseline", load_tree("baseline")), load_entry(f"ppo:{tmp_path / 'run'}")]
+    scenarios = scenario_list(["scenario2"], heldout=1)
+    serial = compare(entries, scenarios, [0, 1], ["kinematic"], workers=1)
+    pooled = compare(entries, scenarios, [0, 1], ["kinematic"], workers=2)
+    assert serial == pooled and [r["complexity"] is None for r in serial] == [False] * 2 + [
+        True] * 2
+
+
+def test_not_a_ppo_run_is_a_clear_error(tmp_path):
+    with pytest.raises(FileNotFoundError, match="expected a baselines.ppo run folder"):
+        load_entry(f"ppo:{tmp_path}")
+    with pytest.raises(FileNotFoundError, match="missing model.zip"):
+        PPOPolicy(tmp_path)
