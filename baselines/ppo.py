@@ -5,6 +5,7 @@
     python -m baselines.compare --trees baseline ppo:results/ppo/s3 --scenarios scenario3 \\
         --heldout 5 --seeds 20
     python -m baselines.ppo ge-steps baselines/configs/ge_experiment3.toml
+    python -m baselines.ppo plot results/ppo/s3 --out docs/img/ppo_training.png
 
 The policy acts in the env's default ``behaviour`` action mode (``MultiDiscrete([10, 2, 2])``:
 manoeuvre x sensor mode x comms mode), the very actions the trees' leaves ask for, so the
@@ -246,6 +247,34 @@ def ge_steps(config: Path, out: Path) -> dict[str, Any]:
             "wall_time_s": wall, "env_steps_per_s": fitness.env_steps / wall}
 
 
+def plot_curves(folders: Sequence[Path], path: Path) -> Path:
+    """Training curves of run folders (mean score and success rate of the last 100 training
+    episodes, stochastic actions, against env steps) in one PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5.2), sharex=True)
+    for folder in folders:
+        meta = read_meta(folder)
+        steps = [p["env_steps"] / 1e6 for p in meta["curve"]]
+        for ax, key in zip(axes, ("mean_score", "success_rate"), strict=True):
+            ax.plot(steps, [p[key] for p in meta["curve"]], label=f"{meta['scenario']} "
+                    f"({folder.name})")
+    for ax, label in zip(axes, ("mission score", "success rate"), strict=True):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    axes[0].set_title("PPO training: last 100 training episodes")
+    axes[1].set_xlabel("env steps (millions)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m baselines.ppo",
                                  description="PPO on Recon-v0 as an RL reference point.")
@@ -263,8 +292,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     g = sub.add_parser("ge-steps", help="count the env steps of one ge run (runs it serially)")
     g.add_argument("config", type=Path)
     g.add_argument("--out", type=Path, default=Path("results/ppo/ge_steps"))
+    c = sub.add_parser("plot", help="training curves of run folders into one PNG")
+    c.add_argument("folders", type=Path, nargs="+")
+    c.add_argument("--out", type=Path, default=Path("results/ppo/training.png"))
     args = ap.parse_args(argv)
-    if args.command == "train":
+    if args.command == "plot":
+        print(f"written: {plot_curves(args.folders, args.out)}")
+    elif args.command == "train":
         meta = train(args.scenario, args.steps, args.seed, args.out, args.n_envs,
                      args.first_seed, args.flight_model, verbose=True)
         print(f"{meta['env_steps']} env steps, {meta['episodes']} episodes in "

@@ -19,6 +19,7 @@ from baselines.ppo import (  # noqa: E402
     PPOPolicy,
     RotatingScenario,
     TrainingSeedError,
+    plot_curves,
     train,
     training_seeds,
 )
@@ -32,6 +33,13 @@ def tiny_run(path, seed=0):
 
 def weights(folder):
     return zipfile.ZipFile(folder / "model.zip").read("policy.pth")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("ppo") / "run"
+    tiny_run(folder)
+    return folder
 
 
 @pytest.mark.parametrize("first", [VALIDATION_SEED, 950, 1000, 899, -1])
@@ -69,9 +77,8 @@ def test_same_seed_same_model_and_same_evaluation(tmp_path):
     assert [{**r, "tree": ""} for r in rows[0]] == [{**r, "tree": ""} for r in rows[1]]
 
 
-def test_policy_acts_in_the_behaviour_space_deterministically(tmp_path):
-    tiny_run(tmp_path / "run")
-    policy = PPOPolicy(tmp_path / "run")
+def test_policy_acts_in_the_behaviour_space_deterministically(run):
+    policy = PPOPolicy(run)
     env = gym.make("Recon-v0", scenario="scenario3")
     obs, _ = env.reset(seed=0)
     policy.reset()
@@ -80,11 +87,9 @@ def test_policy_acts_in_the_behaviour_space_deterministically(tmp_path):
     env.step(action)
 
 
-def test_compare_gives_ppo_a_row_beside_the_trees(tmp_path, capsys):
-    tiny_run(tmp_path / "run")
-    assert load_entry(str(tmp_path / "run" / "model.zip")) == load_entry(
-        f"ppo:{tmp_path / 'run'}")
-    main(["--trees", "baseline", f"ppo:{tmp_path / 'run'}", "--scenarios", "scenario3",
+def test_compare_gives_ppo_a_row_beside_the_trees(run, tmp_path, capsys):
+    assert load_entry(str(run / "model.zip")) == load_entry(f"ppo:{run}")
+    main(["--trees", "baseline", f"ppo:{run}", "--scenarios", "scenario3",
           "--heldout", "2", "--seeds", "2", "--workers", "1", "--out", str(tmp_path / "out")])
     md = (tmp_path / "out" / "compare.md").read_text()
     ppo_rows = [line for line in md.splitlines() if line.startswith("| run (PPO) |")]
@@ -93,9 +98,8 @@ def test_compare_gives_ppo_a_row_beside_the_trees(tmp_path, capsys):
     assert "| baseline | scenario3 |" in md and "written:" in capsys.readouterr().out
 
 
-def test_ppo_and_tree_entries_mix_in_one_pool(tmp_path):
-    tiny_run(tmp_path / "run")
-    entries = [Entry("baseline", load_tree("baseline")), load_entry(f"ppo:{tmp_path / 'run'}")]
+def test_ppo_and_tree_entries_mix_in_one_pool(run):
+    entries = [Entry("baseline", load_tree("baseline")), load_entry(f"ppo:{run}")]
     scenarios = scenario_list(["scenario2"], heldout=1)
     serial = compare(entries, scenarios, [0, 1], ["kinematic"], workers=1)
     pooled = compare(entries, scenarios, [0, 1], ["kinematic"], workers=2)
@@ -108,3 +112,8 @@ def test_not_a_ppo_run_is_a_clear_error(tmp_path):
         load_entry(f"ppo:{tmp_path}")
     with pytest.raises(FileNotFoundError, match="missing model.zip"):
         PPOPolicy(tmp_path)
+
+
+def test_training_curve_plot(run, tmp_path):
+    png = plot_curves([run], tmp_path / "curves.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
