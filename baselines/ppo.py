@@ -111,8 +111,8 @@ class MissionLog(BaseCallback):
     """Counts episodes and keeps a training curve: after each rollout, env steps, mean
     mission score and success rate of the last ``window`` episodes."""
 
-    def __init__(self, window: int = 100, every: int = 10) -> None:
-        super().__init__()
+    def __init__(self, window: int = 100, every: int = 10, verbose: int = 0) -> None:
+        super().__init__(verbose)
         self.recent: deque[tuple[float, bool]] = deque(maxlen=window)
         self.episodes, self.every, self.curve = 0, every, []
         self.outcomes: Counter[str] = Counter()
@@ -165,8 +165,7 @@ def train(scenario: str, steps: int, seed: int, out: Path, n_envs: int = 16,
     ppo_args = {k: v for k, v in hp.items() if k not in ("net_arch", "rollout_steps")}
     model = PPO("MlpPolicy", venv, seed=seed, device="cpu", n_steps=hp["rollout_steps"] // n_envs,
                 policy_kwargs={"net_arch": list(hp["net_arch"])}, **ppo_args)
-    log = MissionLog()
-    log.verbose = int(verbose)
+    log = MissionLog(verbose=int(verbose))
     start = time.perf_counter()
     model.learn(total_timesteps=steps, callback=log)
     wall = time.perf_counter() - start
@@ -194,10 +193,10 @@ class PPOPolicy:
         folder = Path(folder)
         meta = read_meta(folder)
         torch.set_num_threads(1)
-        env = FlattenObservation(gymnasium.make(
-            "Recon-v0", scenario=meta["scenario"].removesuffix(FAMILY)))
-        self._space = env.env.observation_space
-        self._normaliser = VecNormalize.load(str(folder / NORMALISER), DummyVecEnv([lambda: env]))
+        env = gymnasium.make("Recon-v0", scenario=meta["scenario"].removesuffix(FAMILY))
+        self._space = env.observation_space  # the Dict the policy's observations come in
+        flat = FlattenObservation(env)  # what the normaliser was trained on (spaces checked)
+        self._normaliser = VecNormalize.load(str(folder / NORMALISER), DummyVecEnv([lambda: flat]))
         self._normaliser.training = False
         self._model = PPO.load(folder / MODEL, device="cpu")
 
