@@ -6,8 +6,8 @@ Flies ``JSBSimFlightModel`` (60 Hz) through steady manoeuvres and prints, per al
 sustained turn rate at the autopilot's bank limit (with the bank it reached and whether
 the speed held), climb and descent rates, the level-flight speed range, the acceleration
 and deceleration between 160 and 290 m/s, and the fuel burn in level flight against speed
-and altitude (printed as the kinematic model's burn table) and in a climb. Every figure is
-an average over a settled window, not a peak. About 10 s of wall time.
+and altitude and its extra in turns (printed as the kinematic model's burn tables) and in a
+climb. Every figure is an average over a settled window, not a peak. About 20 s of wall time.
 """
 
 from __future__ import annotations
@@ -115,6 +115,32 @@ def burn(
     return (before - model.state.fuel_kg) / seconds if model.fault is None else math.nan
 
 
+def turn_burn(model: JSBSimFlightModel, alt: float, speed: float, fuel: float) -> float:
+    """Extra fuel flow (kg/s) per unit tan^2(bank) in a level turn at the bank limit, over 60 s
+    after 40 s of settling, above the level-flight burn."""
+    state = model.reset(_start(alt, speed, fuel))
+    for _ in range(40):
+        state = model.advance(Setpoint(state.heading + 2.0, alt, speed), 1.0)
+    before, tan2 = model.state.fuel_kg, 0.0
+    for _ in range(60):
+        state = model.advance(Setpoint(state.heading + 2.0, alt, speed), 1.0)
+        tan2 += math.tan(state.bank) ** 2 / 60.0
+    if model.fault is not None:
+        return math.nan
+    return ((before - model.state.fuel_kg) / 60.0 - burn(model, alt, speed, fuel)) / tan2
+
+
+def _print_table(name: str, rows: list[list[float]]) -> None:
+    """A burn table as the Envelope field (rows 0, 1500, ... 12000 m), the 0 m row extrapolated
+    linearly from the rows flown at 150 m and 1500 m, negative noise shown as 0."""
+    rows = [[a + (a - b) / 9.0 for a, b in zip(rows[0], rows[1], strict=True)], *rows[1:]]
+    print(f"\nAs Envelope.{name} (rows 0, 1500, ... 12000 m; columns 150, 175, ... 300 m/s):")
+    print("    (")
+    for row in rows:
+        print("        (" + ", ".join(f"{max(b, 0.0):.3f}" for b in row) + "),")
+    print("    )")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fuel-kg", type=float, default=2500.0)
@@ -154,17 +180,17 @@ def main() -> None:
         print(f"  {alt:6.0f} m: {up:+5.1f} m/s^2, {down:+5.1f} m/s^2")
     print("\nFuel burn, level flight (kg/s):")
     print("  " + " " * 8 + "".join(f"{v:8.0f}" for v in BURN_SPEEDS) + "  m/s")
-    rows = []
+    level, turn = [], []
     for alt in BURN_ALTITUDES:
-        rows.append([burn(model, max(alt, 150.0), v, fuel) for v in BURN_SPEEDS])
-        print(f"  {max(alt, 150.0):6.0f} m" + "".join(f"{b:8.3f}" for b in rows[-1]))
-    rows[0] = [a + (a - b) / 9.0 for a, b in zip(rows[0], rows[1], strict=True)]  # 150 m -> 0 m
-    print("\nAs Envelope.burn_table_kg_s (rows 0, 1500, ... 12000 m; the 0 m row extrapolated")
-    print("  linearly from 150 m through 1500 m; columns 150, 175, ... 300 m/s):")
-    print("    (")
-    for row in rows:
-        print("        (" + ", ".join(f"{b:.3f}" for b in row) + "),")
-    print("    )")
+        flown = max(alt, 150.0)
+        level.append([burn(model, flown, v, fuel) for v in BURN_SPEEDS])
+        turn.append([turn_burn(model, flown, v, fuel) for v in BURN_SPEEDS])
+        print(f"  {flown:6.0f} m" + "".join(f"{b:8.3f}" for b in level[-1]))
+    print("\nExtra burn in a level turn at the bank limit, per unit tan^2(bank) (kg/s):")
+    for alt, row in zip(BURN_ALTITUDES, turn, strict=True):
+        print(f"  {max(alt, 150.0):6.0f} m" + "".join(f"{b:8.3f}" for b in row))
+    _print_table("burn_table_kg_s", level)
+    _print_table("turn_burn_table_kg_s", turn)
     print(
         "\nFuel burn climbing (kg/s) at 220 m/s from 1000 m to 6000 m: "
         f"{burn(model, 1000.0, 220.0, fuel, climb_to=6000.0):.3f}"

@@ -2,7 +2,8 @@
 
 Heading, altitude and speed follow their setpoints through first-order laws limited by the
 envelope (turn rate at the bank limit, climb and descent rates, acceleration); fuel burn
-follows a speed x altitude table measured on the JSBSim F-16, plus a term for climbing.
+follows speed x altitude tables measured on the JSBSim F-16 (level flight, and the extra in a
+turn), plus a term for climbing.
 Integration is explicit at ``physics_hz`` inside :meth:`advance`, on local floats (numpy's
 per-call overhead on 3-vectors would cost more than the arithmetic).
 
@@ -39,8 +40,11 @@ class Envelope:
     deceleration 2 m/s^2 (at 3000 m), and the level-flight fuel burn as a table: rows every
     ``burn_altitude_step`` m from 0 m, columns every ``burn_speed_step`` m/s from
     ``burn_speed_min``, interpolated bilinearly (altitude clamped to the rows, speed extrapolated
-    along the edge columns), plus 0.009 kg/s per m/s of climb. Burn falls with altitude (0.44 kg/s
-    at 200 m/s near the ground, 0.24 at 9000 m) and rises steeply near 300 m/s.
+    along the edge columns), plus 0.009 kg/s per m/s of climb and, in a turn, ``tan(bank)^2``
+    times ``turn_burn_table_kg_s`` (same grid; induced drag grows with the load factor squared,
+    ``n^2 - 1 = tan(bank)^2``). Burn falls with altitude (0.44 kg/s at 200 m/s near the ground,
+    0.24 at 9000 m), rises steeply near 300 m/s, and a 60 deg turn adds 0.1-0.3 kg/s up to 9000 m
+    and up to 1.6 kg/s higher up, where JSBSim's F-16 needs its afterburner to hold the turn.
     """
 
     min_speed: float = 100.0
@@ -64,6 +68,17 @@ class Envelope:
         (0.303, 0.267, 0.247, 0.247, 0.278, 0.343, 0.429),
         (0.321, 0.279, 0.264, 0.254, 0.264, 0.314, 0.383),
     )
+    turn_burn_table_kg_s: tuple[tuple[float, ...], ...] = (
+        (0.073, 0.046, 0.042, 0.038, 0.030, 0.010, 0.000),
+        (0.087, 0.048, 0.042, 0.038, 0.035, 0.026, 0.015),
+        (0.097, 0.066, 0.041, 0.037, 0.035, 0.036, 0.032),
+        (0.108, 0.080, 0.050, 0.037, 0.034, 0.037, 0.044),
+        (0.117, 0.090, 0.067, 0.038, 0.033, 0.038, 0.047),
+        (0.130, 0.104, 0.079, 0.056, 0.033, 0.039, 0.049),
+        (0.147, 0.114, 0.089, 0.067, 0.048, 0.040, 0.053),
+        (0.158, 0.126, 0.532, 0.076, 0.063, 0.054, 0.474),
+        (0.145, 0.149, 0.114, 0.525, 0.459, 0.493, 0.525),
+    )
     burn_altitude_step: float = 1500.0
     burn_speed_min: float = 150.0
     burn_speed_step: float = 25.0
@@ -75,6 +90,11 @@ class Envelope:
             raise ValueError("Envelope.burn_table_kg_s must be a rectangular table, at least 2x2")
         if not all(b > 0.0 for r in rows for b in r):
             raise ValueError("Envelope.burn_table_kg_s must hold positive burn rates")
+        turn = self.turn_burn_table_kg_s
+        if len(turn) != len(rows) or any(len(r) != len(rows[0]) for r in turn):
+            raise ValueError("Envelope.turn_burn_table_kg_s must have burn_table_kg_s's shape")
+        if not all(b >= 0.0 for r in turn for b in r):
+            raise ValueError("Envelope.turn_burn_table_kg_s must not be negative")
         if self.burn_altitude_step <= 0.0 or self.burn_speed_step <= 0.0:
             raise ValueError("Envelope.burn_altitude_step and burn_speed_step must be positive")
 
@@ -88,6 +108,7 @@ class KinematicFlightModel:
         self.physics_hz = physics_hz
         self.envelope = envelope or Envelope()
         self._burn = array("d", [b for row in self.envelope.burn_table_kg_s for b in row])
+        self._turn_burn = array("d", [b for row in self.envelope.turn_burn_table_kg_s for b in row])
         self.state = AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0)
         self.fault: str | None = None
 
@@ -129,6 +150,7 @@ class KinematicFlightModel:
         min_accel: cython.double = -env.max_decel
         max_accel: cython.double = env.max_accel
         burn: cython.double[:] = self._burn
+        turn_burn: cython.double[:] = self._turn_burn
         cols: cython.Py_ssize_t = len(env.burn_table_kg_s[0])
         top_row: cython.Py_ssize_t = len(env.burn_table_kg_s) - 2
         alt_step: cython.double = env.burn_altitude_step
@@ -140,6 +162,7 @@ class KinematicFlightModel:
         i: cython.Py_ssize_t
         j: cython.Py_ssize_t
         k: cython.Py_ssize_t
+        tan_bank: cython.double
         turn: cython.double = 0.0
         climb: cython.double = 0.0
         max_turn: cython.double
@@ -192,8 +215,13 @@ class KinematicFlightModel:
                 j = cols - 2
             y -= j
             k = i * cols + j
+            tan_bank = turn * v / g
             fuel -= ((1.0 - x) * (burn[k] + y * (burn[k + 1] - burn[k]))
                      + x * (burn[k + cols] + y * (burn[k + cols + 1] - burn[k + cols]))
+                     + tan_bank * tan_bank * (
+                         (1.0 - x) * (turn_burn[k] + y * (turn_burn[k + 1] - turn_burn[k]))
+                         + x * (turn_burn[k + cols]
+                                + y * (turn_burn[k + cols + 1] - turn_burn[k + cols])))
                      + burn_climb * (0.0 if 0.0 > climb else climb)) * dt
         if fuel <= 0.0:
             fuel, self.fault = 0.0, "fuel_out"

@@ -1,8 +1,9 @@
 """The kinematic model burns fuel like the JSBSim F-16 it was calibrated on.
 
-Both models fly the same steady level legs and a climb; the kinematic burn must stay within
-a few per cent of JSBSim's at altitudes and speeds between the table's measured points too,
-so a tree that trades altitude for endurance behaves alike on both flight models.
+Both models fly the same steady level legs, turns at the bank limit and a climb; the kinematic
+burn must stay within a few per cent of JSBSim's, at altitudes and speeds between the tables'
+measured points too, so a tree that trades altitude or turning for endurance behaves alike on
+both flight models.
 """
 
 from __future__ import annotations
@@ -55,8 +56,30 @@ def test_climb_burn_matches_jsbsim(model):
     [({"burn_table_kg_s": ((0.3, 0.4),)}, "rectangular"),
      ({"burn_table_kg_s": ((0.3, 0.4), (0.3,))}, "rectangular"),
      ({"burn_table_kg_s": ((0.3, 0.4), (0.3, 0.0))}, "positive"),
-     ({"burn_speed_step": 0.0}, "burn_speed_step")],
+     ({"burn_speed_step": 0.0}, "burn_speed_step"),
+     ({"turn_burn_table_kg_s": ((0.1, 0.1),)}, "shape"),
+     ({"burn_table_kg_s": ((0.3, 0.4), (0.3, 0.4)),
+       "turn_burn_table_kg_s": ((0.1, 0.1), (0.1, -0.1))}, "negative")],
 )
 def test_bad_burn_tables_are_refused(change, words):
     with pytest.raises(ValueError, match=words):
         Envelope(**change)
+
+
+def _turn_burn(model, altitude: float, speed: float) -> float:
+    """kg/s over 60 s of a level turn at the bank limit, after 40 s of settling."""
+    state = model.reset(_start_state(altitude=altitude, speed=speed))
+    for _ in range(40):
+        state = model.advance(Setpoint(state.heading + 2.0, altitude, speed), 1.0)
+    before = model.state.fuel_kg
+    for _ in range(60):
+        state = model.advance(Setpoint(state.heading + 2.0, altitude, speed), 1.0)
+    assert model.fault is None
+    return (before - model.state.fuel_kg) / 60
+
+
+@pytest.mark.parametrize(("altitude", "speed"), [(1000.0, 220.0), (6000.0, 220.0), (9000.0, 260.0)])
+def test_turn_burn_matches_jsbsim(model, altitude, speed):
+    kinematic = _turn_burn(KinematicFlightModel(), altitude, speed)
+    assert kinematic > 1.2 * _burn(KinematicFlightModel(), altitude, speed)
+    assert kinematic == pytest.approx(_turn_burn(model, altitude, speed), rel=0.06)
