@@ -29,12 +29,12 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import bt
 import recon_env
 from baselines import load_tree, tree_path
-from ge.rollout import RolloutFitness
+from ge.rollout import Policy, RolloutFitness
 from recon_env.scenario import Scenario
 from recon_env.variants import heldout_variants
 
@@ -94,39 +94,7 @@ def wilson(successes: int, n: int) -> tuple[float, float]:
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-class Policy(Protocol):
-    """An ``obs -> action`` policy with a ``reset()`` at the start of every episode."""
-
-    def reset(self) -> None: ...
-
-    def __call__(self, obs: Any) -> Any: ...
-
-
-class PolicyRollout(RolloutFitness):
-    """The rollout fitness's episode, also for a :class:`Policy` that is not a tree.
-
-    TODO(ge): this is ``RolloutFitness.play`` with one more line (trees become a BTPolicy,
-    policies fly as they are); once ge.rollout's ``play`` takes a policy too, drop the class.
-    """
-
-    def play(self, tree: bt.Tree | Policy, scenario: Any, seed: int,
-             trace: bt.Trace | None = None) -> tuple[dict[str, Any], int, float, bool]:
-        """Fly one episode of a tree or policy: its last ``info``, steps, return, truncation."""
-        env = self.env(scenario)
-        policy = (bt.BTPolicy(tree, env.unwrapped.vocabulary, trace)
-                  if isinstance(tree, bt.Node) else tree)
-        policy.reset()
-        obs, info = env.reset(seed=seed)
-        steps, ret = 0, 0.0
-        while True:
-            obs, reward, terminated, truncated, info = env.step(policy(obs))
-            steps += 1
-            ret += float(reward)
-            if terminated or truncated:
-                return info, steps, ret, truncated
-
-
-_FLYERS: dict[str, PolicyRollout] = {}  # one per flight model, warm envs per scenario
+_FLYERS: dict[str, RolloutFitness] = {}  # one per flight model, warm envs per scenario
 _DECIDERS: dict[str, bt.Tree | Policy] = {}  # parsed trees and loaded PPO policies
 
 
@@ -147,7 +115,7 @@ def play(subject: str | Entry, scenario: Scenario, flight_model: str, seed: int
     """One episode of a tree (its text) or entry; its ``info["mission"]`` record. Envs, trees
     and policies stay warm per process."""
     entry = subject if isinstance(subject, Entry) else Entry("", subject)
-    flyer = _FLYERS.setdefault(flight_model, PolicyRollout(flight_model=flight_model))
+    flyer = _FLYERS.setdefault(flight_model, RolloutFitness(flight_model=flight_model))
     info, *_ = flyer.play(_decider(entry), scenario, seed)
     return info["mission"]
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 import importlib
 import statistics
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, Protocol
 
 import gymnasium
 
@@ -30,6 +30,14 @@ from ge.config import FAMILY, RolloutSection
 from ge.fitness import Fitness
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
+
+
+class Policy(Protocol):
+    """An ``obs -> action`` decider with a ``reset()`` at the start of every episode."""
+
+    def reset(self) -> None: ...
+
+    def __call__(self, obs: Any) -> Any: ...
 
 
 class RolloutFitness:
@@ -99,11 +107,13 @@ class RolloutFitness:
         """The env's vocabulary (the names a tree may use)."""
         return self.env(self.cases((0,))[0][0]).unwrapped.vocabulary
 
-    def play(self, tree: bt.Tree, scenario: Any, seed: int,
+    def play(self, tree: bt.Tree | Policy, scenario: Any, seed: int,
              trace: bt.Trace | None = None) -> tuple[dict[str, Any], int, float, bool]:
-        """Fly one episode of ``tree``: its last ``info``, steps, return and truncation."""
+        """Fly one episode of ``tree`` (or of any :class:`Policy`, e.g. a trained network): its
+        last ``info``, steps, return and truncation."""
         env = self.env(scenario)
-        policy = bt.BTPolicy(tree, env.unwrapped.vocabulary, trace)
+        policy = (bt.BTPolicy(tree, env.unwrapped.vocabulary, trace)
+                  if isinstance(tree, bt.Node) else tree)
         policy.reset()
         obs, info = env.reset(seed=seed)
         steps, ret = 0, 0.0
