@@ -99,6 +99,17 @@ class Envelope:
             raise ValueError("Envelope.burn_altitude_step and burn_speed_step must be positive")
 
 
+@cython.cfunc
+@cython.inline
+@cython.boundscheck(False)
+@cython.wraparound(False)
+def _bilinear(table: cython.double[:], k: cython.Py_ssize_t, cols: cython.Py_ssize_t,
+              x: cython.double, y: cython.double) -> cython.double:
+    """Interpolate a row-major table in the cell whose lower-left entry is ``k``."""
+    return ((1.0 - x) * (table[k] + y * (table[k + 1] - table[k]))
+            + x * (table[k + cols] + y * (table[k + cols + 1] - table[k + cols])))
+
+
 class KinematicFlightModel:
     """The kinematic backend of the :class:`~recon_env.flight.base.FlightModel` interface."""
 
@@ -216,12 +227,8 @@ class KinematicFlightModel:
             y -= j
             k = i * cols + j
             tan_bank = turn * v / g
-            fuel -= ((1.0 - x) * (burn[k] + y * (burn[k + 1] - burn[k]))
-                     + x * (burn[k + cols] + y * (burn[k + cols + 1] - burn[k + cols]))
-                     + tan_bank * tan_bank * (
-                         (1.0 - x) * (turn_burn[k] + y * (turn_burn[k + 1] - turn_burn[k]))
-                         + x * (turn_burn[k + cols]
-                                + y * (turn_burn[k + cols + 1] - turn_burn[k + cols])))
+            fuel -= (_bilinear(burn, k, cols, x, y)
+                     + tan_bank * tan_bank * _bilinear(turn_burn, k, cols, x, y)
                      + burn_climb * (0.0 if 0.0 > climb else climb)) * dt
         if fuel <= 0.0:
             fuel, self.fault = 0.0, "fuel_out"
