@@ -1,13 +1,16 @@
 """Measure the JSBSim F-16 under our autopilot, to set the kinematic model's envelope.
 
-    python benchmarks/calibrate_kinematic.py [--fuel-kg 2500]
+    python benchmarks/calibrate_kinematic.py [--fuel-kg 500]
 
 Flies ``JSBSimFlightModel`` (60 Hz) through steady manoeuvres and prints, per altitude:
 sustained turn rate at the autopilot's bank limit (with the bank it reached and whether
 the speed held), climb and descent rates, the level-flight speed range, the acceleration
 and deceleration between 160 and 290 m/s, and the fuel burn in level flight against speed
-and altitude and its extra in turns (printed as the kinematic model's burn tables) and in a
-climb. Every figure is an average over a settled window, not a peak. About 20 s of wall time.
+and altitude and its extra in turns (printed as the kinematic model's burn tables), and the
+extra burn per metre of energy height gained by climbing or accelerating and saved by
+descending or slowing down (printed as the per-row columns; measured against the kinematic
+model with those terms off, so run it after the level tables are in). Every figure is an
+average over a settled window, not a peak. About a minute of wall time.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ import math
 
 from recon_env.flight.base import Setpoint, StartState
 from recon_env.flight.jsbsim_model import JSBSimFlightModel
+from recon_env.flight.kinematic import Envelope, KinematicFlightModel
 
 ALTITUDES = (150.0, 3000.0, 6000.0, 9000.0)
 SPEEDS = (150.0, 200.0, 250.0, 300.0)
@@ -130,6 +134,39 @@ def turn_burn(model: JSBSimFlightModel, alt: float, speed: float, fuel: float) -
     return ((before - model.state.fuel_kg) / 60.0 - burn(model, alt, speed, fuel)) / tan2
 
 
+Leg = tuple[float, float, float, float]  # start altitude and speed, then the setpoints flown
+
+
+def energy_legs(alt: float) -> dict[str, tuple[Leg, ...]]:
+    """The legs that measure a row's climb, acceleration and energy-loss burn."""
+    a0 = max(alt - 500.0, 150.0)
+    return {"climb": ((a0, 220.0, a0 + 1000.0, 220.0),),
+            "accel": ((alt, 176.0, alt, 220.0), (alt, 220.0, alt, 300.0)),
+            "credit": ((a0 + 1000.0, 220.0, a0, 220.0), (alt, 220.0, alt, 176.0),
+                       (alt, 300.0, alt, 220.0))}
+
+
+def leg_fuel(model: JSBSimFlightModel | KinematicFlightModel, leg: Leg, fuel: float) -> float:
+    """Fuel (kg) over 150 s flying a leg's setpoints, after 20 s settled at its start."""
+    a0, v0, a1, v1 = leg
+    model.reset(_start(a0, v0, fuel))
+    for _ in range(20):
+        model.advance(Setpoint(0.0, a0, v0), 1.0)
+    before = model.state.fuel_kg
+    for _ in range(150):
+        model.advance(Setpoint(0.0, a1, v1), 1.0)
+    return before - model.state.fuel_kg
+
+
+def energy_burn(jsbsim: JSBSimFlightModel, level_only: KinematicFlightModel,
+                legs: tuple[Leg, ...], fuel: float) -> float:
+    """JSBSim's burn beyond the level tables' over some legs, per metre of energy height
+    changed (``altitude + v^2 / 2g``), in kg/m."""
+    extra = sum(leg_fuel(jsbsim, leg, fuel) - leg_fuel(level_only, leg, fuel) for leg in legs)
+    height = sum(abs(a1 - a0 + (v1 * v1 - v0 * v0) / (2.0 * G)) for a0, v0, a1, v1 in legs)
+    return abs(extra) / height
+
+
 def _print_table(name: str, rows: list[list[float]]) -> None:
     """A burn table as the Envelope field (rows 0, 1500, ... 12000 m), the 0 m row extrapolated
     linearly from the rows flown at 150 m and 1500 m, negative noise shown as 0."""
@@ -143,7 +180,10 @@ def _print_table(name: str, rows: list[list[float]]) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--fuel-kg", type=float, default=2500.0)
+    parser.add_argument("--fuel-kg", type=float, default=500.0,
+                        help="fuel on board: the weight flown (default: mid-mission of the "
+                        "built-in scenarios, which carry 650-800 kg; at 2500 kg the F-16 burns "
+                        "4 %% more in cruise)")
     fuel = parser.parse_args().fuel_kg
     model = JSBSimFlightModel()
     bank_max = math.degrees(model.fdm["ap/bank-limit-max-rad"])
@@ -195,6 +235,22 @@ def main() -> None:
         "\nFuel burn climbing (kg/s) at 220 m/s from 1000 m to 6000 m: "
         f"{burn(model, 1000.0, 220.0, fuel, climb_to=6000.0):.3f}"
     )
+    zeros = (0.0,) * len(BURN_ALTITUDES)
+    level_only = KinematicFlightModel(envelope=Envelope(
+        climb_burn_kg_per_m=zeros, accel_burn_kg_per_m=zeros, energy_credit_kg_per_m=zeros,
+        idle_burn_kg_s=1e-9))
+    columns: dict[str, list[float]] = {"climb": [], "accel": [], "credit": []}
+    print("\nBurn per metre of energy height beyond the level tables (g/m):")
+    print(f"  {'':8}{'climb':>8}{'accel':>8}{'credit':>8}")
+    for alt in BURN_ALTITUDES:
+        for name, legs in energy_legs(max(alt, 150.0)).items():
+            columns[name].append(energy_burn(model, level_only, legs, fuel))
+        print(f"  {max(alt, 150.0):6.0f} m" + "".join(
+            f"{1000.0 * c[-1]:8.2f}" for c in columns.values()))
+    for name, field in (("climb", "climb_burn_kg_per_m"), ("accel", "accel_burn_kg_per_m"),
+                        ("credit", "energy_credit_kg_per_m")):
+        print(f"As Envelope.{field}: ("
+              + ", ".join(f"{c:.4f}" for c in columns[name]) + ")")
 
 
 if __name__ == "__main__":

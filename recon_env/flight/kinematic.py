@@ -3,7 +3,8 @@
 Heading, altitude and speed follow their setpoints through first-order laws limited by the
 envelope (turn rate at the bank limit, climb and descent rates, acceleration); fuel burn
 follows speed x altitude tables measured on the JSBSim F-16 (level flight, and the extra in a
-turn), plus a term for climbing.
+turn), plus terms for gaining energy (climbing, accelerating) and a credit for losing it
+(descending, slowing down at idle), down to the idle burn.
 Integration is explicit at ``physics_hz`` inside :meth:`advance`, on local floats (numpy's
 per-call overhead on 3-vectors would cost more than the arithmetic).
 
@@ -40,11 +41,18 @@ class Envelope:
     deceleration 2 m/s^2 (at 3000 m), and the level-flight fuel burn as a table: rows every
     ``burn_altitude_step`` m from 0 m, columns every ``burn_speed_step`` m/s from
     ``burn_speed_min``, interpolated bilinearly (altitude clamped to the rows, speed extrapolated
-    along the edge columns), plus 0.009 kg/s per m/s of climb and, in a turn, ``tan(bank)^2``
-    times ``turn_burn_table_kg_s`` (same grid; induced drag grows with the load factor squared,
-    ``n^2 - 1 = tan(bank)^2``). Burn falls with altitude (0.44 kg/s at 200 m/s near the ground,
-    0.24 at 9000 m), rises steeply near 300 m/s, and a 60 deg turn adds 0.1-0.3 kg/s up to 9000 m
-    and up to 1.6 kg/s higher up, where JSBSim's F-16 needs its afterburner to hold the turn.
+    along the edge columns), plus, in a turn, ``tan(bank)^2`` times ``turn_burn_table_kg_s``
+    (same grid; induced drag grows with the load factor squared, ``n^2 - 1 = tan(bank)^2``).
+    Burn falls with altitude (0.44 kg/s at 200 m/s near the ground, 0.24 at 9000 m), rises
+    steeply near 300 m/s, and a 60 deg turn adds 0.1-0.3 kg/s up to 9000 m and up to 1.6 kg/s
+    higher up, where JSBSim's F-16 needs its afterburner to hold the turn.
+
+    Energy changes are charged per metre of energy height (``climb`` for a climb, ``v a / g``
+    for an acceleration), by altitude on the same rows: ``climb_burn_kg_per_m`` while climbing,
+    ``accel_burn_kg_per_m`` while speeding up (the autopilot's throttle saturates into the
+    afterburner, so this costs about twice a climb's rate near the ground) and a credit of
+    ``energy_credit_kg_per_m`` while descending or slowing down, with the total never below
+    ``idle_burn_kg_s`` (the F-16's fuel flow at idle throttle).
     """
 
     min_speed: float = 100.0
@@ -58,31 +66,37 @@ class Envelope:
     altitude_gain: float = 0.1
     speed_gain: float = 0.5
     burn_table_kg_s: tuple[tuple[float, ...], ...] = (
-        (0.350, 0.391, 0.440, 0.492, 0.570, 0.695, 0.984),
-        (0.316, 0.351, 0.391, 0.435, 0.486, 0.596, 0.853),
-        (0.285, 0.313, 0.346, 0.382, 0.425, 0.517, 0.736),
-        (0.262, 0.284, 0.309, 0.338, 0.372, 0.472, 0.637),
-        (0.275, 0.257, 0.276, 0.298, 0.325, 0.430, 0.575),
-        (0.285, 0.243, 0.254, 0.273, 0.298, 0.399, 0.522),
-        (0.290, 0.258, 0.240, 0.261, 0.292, 0.369, 0.472),
-        (0.303, 0.267, 0.247, 0.247, 0.278, 0.343, 0.429),
-        (0.321, 0.279, 0.264, 0.254, 0.264, 0.314, 0.383),
+        (0.331, 0.373, 0.422, 0.492, 0.606, 0.728, 1.009),
+        (0.298, 0.333, 0.374, 0.418, 0.502, 0.627, 0.877),
+        (0.267, 0.296, 0.330, 0.367, 0.410, 0.539, 0.759),
+        (0.245, 0.267, 0.293, 0.323, 0.358, 0.461, 0.653),
+        (0.225, 0.241, 0.261, 0.284, 0.312, 0.413, 0.560),
+        (0.230, 0.223, 0.239, 0.260, 0.285, 0.381, 0.499),
+        (0.242, 0.209, 0.226, 0.249, 0.279, 0.352, 0.448),
+        (0.249, 0.222, 0.217, 0.236, 0.265, 0.325, 0.405),
+        (0.264, 0.238, 0.229, 0.234, 0.253, 0.298, 0.361),
     )
     turn_burn_table_kg_s: tuple[tuple[float, ...], ...] = (
-        (0.073, 0.046, 0.042, 0.038, 0.030, 0.010, 0.000),
-        (0.087, 0.048, 0.042, 0.038, 0.035, 0.026, 0.015),
-        (0.097, 0.066, 0.041, 0.037, 0.035, 0.036, 0.032),
-        (0.108, 0.080, 0.050, 0.037, 0.034, 0.037, 0.044),
-        (0.117, 0.090, 0.067, 0.038, 0.033, 0.038, 0.047),
-        (0.130, 0.104, 0.079, 0.056, 0.033, 0.039, 0.049),
-        (0.147, 0.114, 0.089, 0.067, 0.048, 0.040, 0.053),
-        (0.158, 0.126, 0.532, 0.076, 0.063, 0.054, 0.474),
-        (0.145, 0.149, 0.114, 0.525, 0.459, 0.493, 0.525),
+        (0.043, 0.039, 0.036, 0.027, 0.007, 0.000, 0.000),
+        (0.053, 0.039, 0.036, 0.032, 0.020, 0.004, 0.000),
+        (0.066, 0.039, 0.035, 0.032, 0.030, 0.018, 0.010),
+        (0.074, 0.049, 0.035, 0.032, 0.030, 0.030, 0.024),
+        (0.081, 0.061, 0.035, 0.031, 0.029, 0.032, 0.036),
+        (0.089, 0.069, 0.050, 0.030, 0.028, 0.033, 0.040),
+        (0.097, 0.078, 0.059, 0.040, 0.027, 0.033, 0.043),
+        (0.105, 0.085, 0.064, 0.049, 0.036, 0.034, 0.044),
+        (0.112, 0.091, 0.089, 0.054, 0.048, 0.042, 0.043),
     )
     burn_altitude_step: float = 1500.0
     burn_speed_min: float = 150.0
     burn_speed_step: float = 25.0
-    burn_per_climb_kg_s_per_mps: float = 0.009
+    climb_burn_kg_per_m: tuple[float, ...] = (
+        0.0078, 0.0079, 0.0074, 0.0071, 0.0094, 0.0142, 0.0160, 0.0165, 0.0191)
+    accel_burn_kg_per_m: tuple[float, ...] = (
+        0.0093, 0.0105, 0.0117, 0.0131, 0.0144, 0.0156, 0.0170, 0.0191, 0.0210)
+    energy_credit_kg_per_m: tuple[float, ...] = (
+        0.0068, 0.0061, 0.0054, 0.0050, 0.0048, 0.0052, 0.0066, 0.0052, 0.0004)
+    idle_burn_kg_s: float = 0.095
 
     def __post_init__(self) -> None:
         rows = self.burn_table_kg_s
@@ -95,6 +109,13 @@ class Envelope:
             raise ValueError("Envelope.turn_burn_table_kg_s must have burn_table_kg_s's shape")
         if not all(b >= 0.0 for r in turn for b in r):
             raise ValueError("Envelope.turn_burn_table_kg_s must not be negative")
+        for name in ("climb_burn_kg_per_m", "accel_burn_kg_per_m", "energy_credit_kg_per_m"):
+            column = getattr(self, name)
+            if len(column) != len(rows) or not all(c >= 0.0 for c in column):
+                raise ValueError(f"Envelope.{name} must hold one non-negative value per "
+                                 f"burn_table_kg_s row ({len(rows)})")
+        if not self.idle_burn_kg_s > 0.0:
+            raise ValueError("Envelope.idle_burn_kg_s must be positive")
         if self.burn_altitude_step <= 0.0 or self.burn_speed_step <= 0.0:
             raise ValueError("Envelope.burn_altitude_step and burn_speed_step must be positive")
 
@@ -110,6 +131,15 @@ def _bilinear(table: cython.double[:], k: cython.Py_ssize_t, cols: cython.Py_ssi
             + x * (table[k + cols] + y * (table[k + cols + 1] - table[k + cols])))
 
 
+@cython.cfunc
+@cython.inline
+@cython.boundscheck(False)
+@cython.wraparound(False)
+def _lerp(column: cython.double[:], i: cython.Py_ssize_t, x: cython.double) -> cython.double:
+    """Interpolate a per-row column between rows ``i`` and ``i + 1``."""
+    return column[i] + x * (column[i + 1] - column[i])
+
+
 class KinematicFlightModel:
     """The kinematic backend of the :class:`~recon_env.flight.base.FlightModel` interface."""
 
@@ -120,6 +150,9 @@ class KinematicFlightModel:
         self.envelope = envelope or Envelope()
         self._burn = array("d", [b for row in self.envelope.burn_table_kg_s for b in row])
         self._turn_burn = array("d", [b for row in self.envelope.turn_burn_table_kg_s for b in row])
+        self._climb_burn = array("d", self.envelope.climb_burn_kg_per_m)
+        self._accel_burn = array("d", self.envelope.accel_burn_kg_per_m)
+        self._credit = array("d", self.envelope.energy_credit_kg_per_m)
         self.state = AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0)
         self.fault: str | None = None
 
@@ -167,7 +200,12 @@ class KinematicFlightModel:
         alt_step: cython.double = env.burn_altitude_step
         speed_min: cython.double = env.burn_speed_min
         speed_step: cython.double = env.burn_speed_step
-        burn_climb: cython.double = env.burn_per_climb_kg_s_per_mps
+        climb_burn: cython.double[:] = self._climb_burn
+        accel_burn: cython.double[:] = self._accel_burn
+        credit: cython.double[:] = self._credit
+        idle: cython.double = env.idle_burn_kg_s
+        rate: cython.double
+        gain: cython.double
         x: cython.double
         y: cython.double
         i: cython.Py_ssize_t
@@ -227,9 +265,14 @@ class KinematicFlightModel:
             y -= j
             k = i * cols + j
             tan_bank = turn * v / g
-            fuel -= (_bilinear(burn, k, cols, x, y)
-                     + tan_bank * tan_bank * _bilinear(turn_burn, k, cols, x, y)
-                     + burn_climb * (0.0 if 0.0 > climb else climb)) * dt
+            rate = (_bilinear(burn, k, cols, x, y)
+                    + tan_bank * tan_bank * _bilinear(turn_burn, k, cols, x, y))
+            gain = v * accel / g  # energy height gained per second by speeding up
+            rate += (_lerp(accel_burn, i, x) if gain > 0.0 else _lerp(credit, i, x)) * gain
+            rate += (_lerp(climb_burn, i, x) if climb > 0.0 else _lerp(credit, i, x)) * climb
+            if idle > rate:
+                rate = idle
+            fuel -= rate * dt
         if fuel <= 0.0:
             fuel, self.fault = 0.0, "fuel_out"
         if alt <= 0.0:
