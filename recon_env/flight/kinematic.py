@@ -37,20 +37,20 @@ class Envelope:
 
     Defaults follow the JSBSim F-16 flown by our autopilot, measured by
     ``benchmarks/calibrate_kinematic.py`` (figures in docs/jsbsim.md): level speeds 100-400 m/s,
-    60 deg bank limit, climb 57 m/s, descent about 45 m/s at cruise, acceleration 8 m/s^2 and
-    deceleration 2 m/s^2 (at 3000 m), and the level-flight fuel burn as a table: rows every
-    ``burn_altitude_step`` m from 0 m, columns every ``burn_speed_step`` m/s from
-    ``burn_speed_min``, interpolated bilinearly (altitude clamped to the rows, speed extrapolated
-    along the edge columns), plus, in a turn, ``tan(bank)^2`` times ``turn_burn_table_kg_s``
-    (same grid; induced drag grows with the load factor squared, ``n^2 - 1 = tan(bank)^2``).
-    Burn falls with altitude (0.44 kg/s at 200 m/s near the ground, 0.24 at 9000 m), rises
-    steeply near 300 m/s, and a 60 deg turn adds 0.1-0.3 kg/s up to 9000 m and up to 1.6 kg/s
-    higher up, where JSBSim's F-16 needs its afterburner to hold the turn.
+    60 deg bank limit, climb 57 m/s, descent about 45 m/s at cruise, acceleration 10 m/s^2 and
+    deceleration 2.5 m/s^2 (at 3000 m, with 500 kg of fuel: mid-mission for the built-in
+    scenarios), and the level-flight fuel burn as a table: rows every ``burn_altitude_step`` m
+    from 0 m, columns every ``burn_speed_step`` m/s from ``burn_speed_min``, interpolated
+    bilinearly (altitude clamped to the rows, speed extrapolated along the edge columns), plus,
+    in a turn, ``tan(bank)^2`` times ``turn_burn_table_kg_s`` (same grid; induced drag grows
+    with the load factor squared, ``n^2 - 1 = tan(bank)^2``).
+    Burn falls with altitude (0.42 kg/s at 200 m/s near the ground, 0.23 at 9000 m), rises
+    steeply near 300 m/s, and a 60 deg turn adds 0.1-0.3 kg/s.
 
     Energy changes are charged per metre of energy height (``climb`` for a climb, ``v a / g``
     for an acceleration), by altitude on the same rows: ``climb_burn_kg_per_m`` while climbing,
     ``accel_burn_kg_per_m`` while speeding up (the autopilot's throttle saturates into the
-    afterburner, so this costs about twice a climb's rate near the ground) and a credit of
+    afterburner, so below 6000 m this costs 1.2-1.8 times a climb's rate) and a credit of
     ``energy_credit_kg_per_m`` while descending or slowing down, with the total never below
     ``idle_burn_kg_s`` (the F-16's fuel flow at idle throttle).
     """
@@ -60,8 +60,8 @@ class Envelope:
     max_bank: float = math.radians(60.0)
     max_climb_rate: float = 57.0
     max_descent_rate: float = 45.0
-    max_accel: float = 8.0
-    max_decel: float = 2.0
+    max_accel: float = 10.0
+    max_decel: float = 2.5
     heading_gain: float = 1.0
     altitude_gain: float = 0.1
     speed_gain: float = 0.5
@@ -93,9 +93,9 @@ class Envelope:
     climb_burn_kg_per_m: tuple[float, ...] = (
         0.0078, 0.0079, 0.0074, 0.0071, 0.0094, 0.0142, 0.0160, 0.0165, 0.0191)
     accel_burn_kg_per_m: tuple[float, ...] = (
-        0.0093, 0.0105, 0.0117, 0.0131, 0.0144, 0.0156, 0.0170, 0.0191, 0.0210)
+        0.0091, 0.0103, 0.0116, 0.0129, 0.0143, 0.0155, 0.0169, 0.0190, 0.0210)
     energy_credit_kg_per_m: tuple[float, ...] = (
-        0.0068, 0.0061, 0.0054, 0.0050, 0.0048, 0.0052, 0.0066, 0.0052, 0.0004)
+        0.0063, 0.0057, 0.0051, 0.0048, 0.0046, 0.0050, 0.0064, 0.0050, 0.0003)
     idle_burn_kg_s: float = 0.095
 
     def __post_init__(self) -> None:
