@@ -10,6 +10,11 @@ best tree of every run (simplified and pruned) and the baselines on the training
 held-out variants, on every flight model, with the same seeds, (3) writes a Markdown report with
 the per-generation plots over all runs, the best evolved tree next to the baseline (text and
 picture), the comparison table, and a plain statement of where evolution beat the baseline.
+
+The evolved tree the verdict speaks for is picked before any evaluation row is seen: the run
+whose chosen tree scored best where it was chosen (its validation variants, seeds 900-929 in the
+shipped configs), fewer nodes on ties. The held-out rows judge it and never choose it; the best
+baseline, hand-written and few, is taken per row, which can only flatter the baseline.
 """
 
 from __future__ import annotations
@@ -160,16 +165,22 @@ def tree_picture(text: str, path: Path) -> str:
         return "```\n" + bt.render_ascii(tree, vocab) + "```\n"
 
 
-def verdict(rows: Sequence[dict[str, Any]], evolved: Sequence[str], baselines: Sequence[str]
+def pick_run(summaries: Sequence[dict[str, Any]]) -> int:
+    """Index of the run whose tree the verdict speaks for: best fitness where the run chose its
+    tree (validation variants when configured), then fewer nodes."""
+    return max(range(len(summaries)), key=lambda i: (
+        summaries[i]["best_fitness"], -summaries[i].get("best_extra", {}).get("complexity", 0)))
+
+
+def verdict(rows: Sequence[dict[str, Any]], evolved: str, baselines: Sequence[str]
             ) -> list[str]:
-    """Plain sentences: on each scenario label and flight model, the best evolved tree against
-    the best baseline (success rate on that row, then size), judged by their 95 % intervals."""
+    """Plain sentences: on each scenario label and flight model, the evolved tree against the
+    best baseline on that row (success rate, then size), judged by their 95 % intervals."""
     lines = []
     cells = sorted({(r["scenario"], r["flight_model"]) for r in rows})
     for scenario, model in cells:
         here = [r for r in rows if r["scenario"] == scenario and r["flight_model"] == model]
-        e = max((r for r in here if r["tree"] in evolved),
-                key=lambda r: (r["success_rate"], -r["complexity"]))
+        e = next(r for r in here if r["tree"] == evolved)
         b = max((r for r in here if r["tree"] in baselines),
                 key=lambda r: (r["success_rate"], -r["complexity"]))
         if e["success_ci_low"] > b["success_ci_high"]:
@@ -181,7 +192,7 @@ def verdict(rows: Sequence[dict[str, Any]], evolved: Sequence[str], baselines: S
                     if e["success_rate"] < b["success_rate"] else "equal")
             word = f"is level ({side}, 95 % intervals overlap) with"
         lines.append(
-            f"- {scenario}, {model}: the best evolved tree ({e['tree']}, {e['complexity']} "
+            f"- {scenario}, {model}: the evolved tree ({e['tree']}, {e['complexity']} "
             f"nodes) {word} the best baseline ({b['tree']}, {b['complexity']} nodes): success "
             f"{e['success_rate']:.2f} vs {b['success_rate']:.2f}, score {e['mean_score']:.2f} "
             f"vs {b['mean_score']:.2f}.")
@@ -194,10 +205,7 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
     path.parent.mkdir(parents=True, exist_ok=True)
     plot = plot_runs(runs, path.with_name(f"{exp.name}_progress.png"), exp.title)
     summaries = [json.loads((r / "summary.json").read_text()) for r in runs]
-    evolved = [load_entry(str(r)).name for r in runs]
-    best_i = max(range(len(runs)), key=lambda i: next(  # as the verdict ranks: fewer nodes on ties
-        (r["success_rate"], -r["complexity"], r["mean_score"]) for r in rows
-        if r["tree"] == evolved[i] and "held-out" not in r["scenario"]))
+    best_i = pick_run(summaries)
     best_text = load_entry(str(runs[best_i])).text
     base_text = load_tree(exp.baselines[0])
     firsts = [s.get("first_success_generation") for s in summaries]
@@ -222,13 +230,16 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
                      f"{extra.get('depth')} |")
     lines += ["", f"{found} of {len(runs)} runs found a successful tree that was not in "
               "generation 0.", "", "## Best evolved tree and the baseline", "",
-              f"Best evolved ({runs[best_i].name}, simplified and pruned):", "",
+              f"Best evolved ({runs[best_i].name}, simplified and pruned; picked on "
+              f"{summaries[best_i].get('selected_on', 'training')}, fitness "
+              f"{summaries[best_i]['best_fitness']:.3f}, before any row below was flown):", "",
               "```", bt.to_pretty(bt.parse(best_text)).rstrip(), "```", "",
               tree_picture(best_text, path.with_name(f"{exp.name}_evolved.png")),
               f"Baseline `{exp.baselines[0]}`:", "",
               tree_picture(base_text, path.with_name(f"{exp.name}_baseline.png")),
               "## Comparison", "", to_markdown(rows), "## Verdict", "",
-              *verdict(rows, evolved, [load_entry(b).name for b in exp.baselines]), ""]
+              *verdict(rows, load_entry(str(runs[best_i])).name,
+                       [load_entry(b).name for b in exp.baselines]), ""]
     path.write_text("\n".join(lines), encoding="utf-8")
     return path
 

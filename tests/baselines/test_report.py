@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from baselines.report import ExperimentError, load_experiment, main, training_scenario
+from baselines.report import (
+    ExperimentError,
+    load_experiment,
+    main,
+    pick_run,
+    training_scenario,
+    verdict,
+)
 
 TINY_GE = """
 [run]
@@ -80,3 +87,22 @@ def test_shipped_experiments_load(n):
     train = {k for g in range(cfg.run.generations + 1) for k in e.seeds(g)}
     assert not train & set(range(exp.eval_seeds))  # evaluated on seeds it never trained on
     assert max(train | set(e.validation_seeds())) < 1000  # nor on the held-out variants
+
+
+def _row(tree: str, scenario: str, rate: float, low: float, high: float, nodes: int) -> dict:
+    return {"tree": tree, "scenario": scenario, "flight_model": "jsbsim", "success_rate": rate,
+            "success_ci_low": low, "success_ci_high": high, "mean_score": rate,
+            "complexity": nodes}
+
+
+def test_the_verdict_speaks_for_the_run_picked_on_validation_not_the_best_row():
+    summaries = [{"best_fitness": 2.6, "best_extra": {"complexity": 7}},
+                 {"best_fitness": 3.8, "best_extra": {"complexity": 22}},
+                 {"best_fitness": 3.8, "best_extra": {"complexity": 13}}]
+    assert pick_run(summaries) == 2  # best validation fitness, fewer nodes on the tie
+    rows = [_row("baseline", "s held-out", 0.90, 0.85, 0.94, 24),
+            _row("run-a (evolved)", "s held-out", 0.99, 0.96, 1.00, 7),  # lucky on the test rows
+            _row("run-c (evolved)", "s held-out", 0.80, 0.74, 0.84, 13)]
+    (line,) = verdict(rows, "run-c (evolved)", ["baseline"])
+    assert "run-c (evolved), 13 nodes) loses to the best baseline (baseline" in line
+    assert "0.80 vs 0.90" in line
