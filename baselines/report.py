@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import os
 import statistics
 import tomllib
@@ -168,8 +169,12 @@ def tree_picture(text: str, path: Path) -> str:
 def pick_run(summaries: Sequence[dict[str, Any]]) -> int:
     """Index of the run whose tree the verdict speaks for: best fitness where the run chose its
     tree (validation variants when configured), then fewer nodes."""
-    return max(range(len(summaries)), key=lambda i: (
-        summaries[i]["best_fitness"], -summaries[i].get("best_extra", {}).get("complexity", 0)))
+    def rank(s: dict[str, Any]) -> tuple[float, int]:
+        fitness = s["best_fitness"]  # None when the run found no finite fitness
+        return (-math.inf if fitness is None else fitness,
+                -s.get("best_extra", {}).get("complexity", 0))
+
+    return max(range(len(summaries)), key=lambda i: rank(summaries[i]))
 
 
 def verdict(rows: Sequence[dict[str, Any]], evolved: str, baselines: Sequence[str]

@@ -100,6 +100,7 @@ def test_the_verdict_speaks_for_the_run_picked_on_validation_not_the_best_row():
                  {"best_fitness": 3.8, "best_extra": {"complexity": 22}},
                  {"best_fitness": 3.8, "best_extra": {"complexity": 13}}]
     assert pick_run(summaries) == 2  # best validation fitness, fewer nodes on the tie
+    assert pick_run([{"best_fitness": None}, {"best_fitness": 0.1}]) == 1
     rows = [_row("baseline", "s held-out", 0.90, 0.85, 0.94, 24),
             _row("run-a (evolved)", "s held-out", 0.99, 0.96, 1.00, 7),  # lucky on the test rows
             _row("run-c (evolved)", "s held-out", 0.80, 0.74, 0.84, 13)]
