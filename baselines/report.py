@@ -223,18 +223,22 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
         f"{', '.join(exp.flight_models)}.", "",
         "## Evolution", "",
         f"![per-generation progress]({plot.name})", "",
-        "| run | best fitness | picked on | first success (generation) | gen 0 had a success "
-        "| nodes as evolved | depth |", "|---|---|---|---|---|---|---|",
+        "| run | best fitness | success where picked | picked on | first generation with a "
+        "tree succeeding on all its training episodes | gen 0 had one | nodes as evolved "
+        "| depth |", "|---|---|---|---|---|---|---|---|",
     ]
     for run, s in zip(runs, summaries, strict=True):
         extra = s.get("best_extra", {})
         first = s.get("first_success_generation")
+        rate = extra.get("success_rate")
         lines.append(f"| {run.name} | {s['best_fitness']:.3f} | "
+                     f"{'-' if rate is None else f'{rate:.2f}'} | "
                      f"{s.get('selected_on', 'training')} | {first} | "
                      f"{'yes' if first == 0 else 'no'} | {extra.get('complexity')} | "
                      f"{extra.get('depth')} |")
-    lines += ["", f"{found} of {len(runs)} runs found a successful tree that was not in "
-              "generation 0.", "", "## Best evolved tree and the baseline", "",
+    lines += ["", f"{found} of {len(runs)} runs bred a tree that succeeded on every training "
+              "episode of a generation after generation 0.", "",
+              "## Best evolved tree and the baseline", "",
               f"Best evolved ({runs[best_i].name}, simplified and pruned; picked on "
               f"{summaries[best_i].get('selected_on', 'training')}, fitness "
               f"{summaries[best_i]['best_fitness']:.3f}, before any row below was flown):", "",
