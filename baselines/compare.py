@@ -68,8 +68,8 @@ def ppo_entry(spec: str) -> Entry:
 
 
 def load_entry(spec: str) -> Entry:
-    """A shipped tree name, a tree file, a ge run folder (its best tree, pruned) or a PPO run
-    (:func:`ppo_entry`)."""
+    """A shipped tree name, a tree file, a ge run folder (its best tree, trimmed, else pruned) or
+    a PPO run (:func:`ppo_entry`)."""
     if spec.startswith(PPO_PREFIX) or spec.endswith(".zip"):
         return ppo_entry(spec)
     path = Path(spec)
@@ -78,7 +78,8 @@ def load_entry(spec: str) -> Entry:
         if not summary_file.is_file():
             raise FileNotFoundError(f"{path}: a run folder needs summary.json")
         summary = json.loads(summary_file.read_text())
-        text = summary.get("tree", {}).get("pruned") or summary["best_phenotype"]
+        tree = summary.get("tree", {})
+        text = tree.get("trimmed") or tree.get("pruned") or summary["best_phenotype"]
         return Entry(f"{path.name} (evolved)", text)
     return Entry(tree_path(spec).stem, load_tree(spec))
 

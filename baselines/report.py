@@ -6,10 +6,11 @@ An experiment config (``baselines/configs/NAME.toml`` or a path) names a ge conf
 relative to the experiment file, or anything ``ge.config.load_config`` takes), the GE
 seeds to train with, the baseline trees, and how to evaluate. The generator (1) runs GE once
 per seed (or, with ``--reuse``, reads the runs already in the output folder), (2) evaluates the
-best tree of every run (simplified and pruned) and the baselines on the training scenario and on
-held-out variants, on every flight model, with the same seeds, (3) writes a Markdown report with
-the per-generation plots over all runs, the best evolved tree next to the baseline (text and
-picture), the comparison table, and a plain statement of where evolution beat the baseline.
+best tree of every run (simplified, pruned and trimmed) and the baselines on the training
+scenario and on held-out variants, on every flight model, with the same seeds, (3) writes a
+Markdown report with the per-generation plots over all runs, the best evolved tree next to the
+baseline (text and picture), the comparison table, and a plain statement of where evolution beat
+the baseline.
 
 The evolved tree the verdict speaks for is picked before any evaluation row is seen: the run
 whose chosen tree scored best where it was chosen (its validation variants, seeds 900-929 in the
@@ -225,7 +226,8 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
         f"![per-generation progress]({plot.name})", "",
         "| run | best fitness | success where picked | picked on | first generation with a "
         "tree succeeding on all its training episodes | gen 0 had one | nodes as evolved "
-        "| depth |", "|---|---|---|---|---|---|---|---|",
+        "| depth | nodes flown (simplified, pruned, trimmed) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for run, s in zip(runs, summaries, strict=True):
         extra = s.get("best_extra", {})
@@ -235,11 +237,12 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
                      f"{'-' if rate is None else f'{rate:.2f}'} | "
                      f"{s.get('selected_on', 'training')} | {first} | "
                      f"{'yes' if first == 0 else 'no'} | {extra.get('complexity')} | "
-                     f"{extra.get('depth')} |")
+                     f"{extra.get('depth')} | "
+                     f"{bt.complexity(bt.parse(load_entry(str(run)).text))} |")
     lines += ["", f"{found} of {len(runs)} runs bred a tree that succeeded on every training "
               "episode of a generation after generation 0.", "",
               "## Best evolved tree and the baseline", "",
-              f"Best evolved ({runs[best_i].name}, simplified and pruned; picked on "
+              f"Best evolved ({runs[best_i].name}, simplified, pruned and trimmed; picked on "
               f"{summaries[best_i].get('selected_on', 'training')}, fitness "
               f"{summaries[best_i]['best_fitness']:.3f}, before any row below was flown):", "",
               "```", bt.to_pretty(bt.parse(best_text)).rstrip(), "```", "",

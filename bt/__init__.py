@@ -13,7 +13,7 @@ from bt.nodes import KINDS, Node, Tree, TreeStructureError, leaf, node
 from bt.policy import BTPolicy
 from bt.render import GraphvizError, render_ascii, statuses_at, to_dot, write_picture
 from bt.scripted import ScriptedVocabulary
-from bt.simplify import possible, prune, simplify
+from bt.simplify import possible, prune, reductions, simplify
 from bt.status import FAILURE, RUNNING, SUCCESS, Status
 from bt.team import TeamPolicy
 from bt.text import TreeSyntaxError, parse, parse_file, to_pretty, to_text
@@ -49,6 +49,7 @@ __all__ = [
     "parse_file",
     "possible",
     "prune",
+    "reductions",
     "render_ascii",
     "write_picture",
     "GraphvizError",

@@ -28,6 +28,10 @@ Rules:
 
 ``prune`` drops the subtrees a trace never ticked: on the traced episodes the pruned tree
 behaves exactly as the original; elsewhere it may not (that is its point).
+
+``reductions`` lists the trees one edit smaller (a node replaced by one of its children, or one
+child of a sequence or fallback dropped). They may behave differently: a caller that can score
+trees (``ge.rollout``'s trim) keeps those that score no worse.
 """
 
 from __future__ import annotations
@@ -38,7 +42,7 @@ from bt.engine import Trace
 from bt.nodes import Node, resolve_threshold
 from bt.vocabulary import Vocabulary, leaf_kind
 
-__all__ = ["possible", "prune", "simplify"]
+__all__ = ["possible", "prune", "reductions", "simplify"]
 
 R, S, F = 1, 2, 4  # bit sets of statuses a subtree can return
 ANY = R | S | F
@@ -200,3 +204,21 @@ def prune(tree: Node, trace: Trace | Sequence[int]) -> Node:
     assert pruned is not None
     return pruned
 
+
+
+def reductions(tree: Node) -> list[Node]:
+    """Every distinct tree one edit smaller than ``tree``, smallest first: a composite or
+    decorator replaced by one of its children, or one child dropped from a sequence or fallback
+    that has several (never from a parallel, whose thresholds count its children)."""
+
+    def smaller(n: Node) -> list[Node]:
+        out = list(n.children)
+        kids = n.children
+        if (n.kind in _SEQUENCES or n.kind in _FALLBACKS) and len(kids) > 1:
+            out += [Node(n.kind, "", n.params, kids[:i] + kids[i + 1:]) for i in range(len(kids))]
+        for i, c in enumerate(kids):
+            out += [Node(n.kind, "", n.params, kids[:i] + (v,) + kids[i + 1:]) for v in smaller(c)]
+        return out
+
+    unique = dict.fromkeys(smaller(tree))
+    return sorted(unique, key=lambda t: sum(1 for _ in t.walk()))

@@ -1,7 +1,8 @@
 """Command line: ``python -m ge evolve --config F [--seed N] [--out DIR] [--workers N]``.
 
 ``python -m ge plot RUN [--out PNG]`` redraws the per-generation plot of a run (its folder or
-its ``generations.jsonl``), so plots of old runs can be made again.
+its ``generations.jsonl``), so plots of old runs can be made again. ``python -m ge describe RUN
+[--no-trim]`` simplifies, prunes and trims a finished run's tree again (``ge.run.describe_run``).
 
 ``--executor serial|process|ray`` and ``--ray-address auto`` choose where evaluations run;
 ``python -m ge evolve --resume DIR`` continues the run whose output folder is DIR from its
@@ -24,7 +25,7 @@ from ge.checkpoint import latest_checkpoint
 from ge.config import load_config
 from ge.errors import GEError
 from ge.plot import plot_history
-from ge.run import run_evolution
+from ge.run import describe_run, run_evolution
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -47,7 +48,26 @@ def _parser() -> argparse.ArgumentParser:
     plot = sub.add_parser("plot", help="redraw a run's per-generation plot from its JSONL log")
     plot.add_argument("run", help="run output folder or its generations.jsonl")
     plot.add_argument("--out", help="PNG to write (default: progress.png beside the log)")
+    describe = sub.add_parser("describe", help="simplify, prune and trim a finished run's tree "
+                              "again, rewriting its summary.json and best.txt")
+    describe.add_argument("run", help="run output folder")
+    describe.add_argument("--no-trim", action="store_true", help="simplify and prune only")
     return parser
+
+
+def _describe(run: str, trim: bool) -> int:
+    try:
+        summary = describe_run(run, trim)
+    except (GEError, FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    _print_tree(summary)
+    return 0
+
+
+def _print_tree(summary: dict) -> None:
+    for key, value in summary.get("tree", {}).items():
+        print(f"{key + ':':17} {value}")
 
 
 def _plot(run: str, out: str | None) -> int:
@@ -75,6 +95,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "plot":
         return _plot(args.run, args.out)
+    if args.command == "describe":
+        return _describe(args.run, not args.no_trim)
     fixed = [f"--{k}" for k in ("seed", "out", "generations") if getattr(args, k) is not None]
     if args.resume and fixed:
         parser.error(f"--resume continues with the checkpoint's config; drop {', '.join(fixed)}")
@@ -103,8 +125,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"best fitness: {value}  (seed {s['seed']}, "
           f"{s['evaluations']} evaluations, {s['wall_time']:.1f} s)")
     print(f"best tree:    {s['best_phenotype']}")
-    for key, value in s.get("tree", {}).items():
-        print(f"{key + ':':13} {value}")
+    _print_tree(s)
     print(f"log:          {result.out / 'generations.jsonl'} (and .csv)")
     print(f"plot:         {result.plot}")
     print(f"summary:      {result.out / 'summary.json'}")

@@ -148,6 +148,7 @@ class RolloutSection:
     refine_flight_model: str = "jsbsim"  # flight model of [evaluation] refine_top
     team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
+    trim: bool = True  # the final tree: drop nodes while it scores no worse (ge.rollout)
 
 
 FITNESS_KINDS: dict[str, type] = {"santafe": SantaFeSection, "rollout": RolloutSection}

@@ -65,6 +65,7 @@ def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str 
         "wall_time": result.summary["wall_time"],
         "best_phenotype": best.phenotype,
         "pruned": result.summary.get("tree", {}).get("pruned"),
+        "trimmed": result.summary.get("tree", {}).get("trimmed"),
     }
 
 

@@ -14,6 +14,12 @@ variant ``k`` of NAME (``"NAME~k"``, see :mod:`recon_env.variants`) with episode
 rotating seeds train on a new sample of the family every generation (``["scenario3",
 "scenario3~*"]`` mixes the scenario itself and its variants). Variant envs are kept in a small
 most-recently-used pool.
+
+:meth:`RolloutFitness.describe` turns the run's pick into the tree users read: simplified (same
+behaviour), pruned (drops what its episodes never ticked) and, with ``trim``, trimmed: greedily,
+the smallest tree one edit smaller (``bt.reductions``) that scores no worse on the same
+episodes -- mean score and success rate both at least the pruned tree's -- replaces it, until
+none does. Trimming is the parsimony step that needs the env, so it lives here, not in bt.
 """
 
 from __future__ import annotations
@@ -50,6 +56,7 @@ class RolloutFitness:
         flight_model: str = "kinematic",
         max_steps: int = 0,
         env_kwargs: dict[str, Any] | None = None,
+        trim: bool = True,
     ) -> None:
         if not scenarios:
             raise ValueError("RolloutFitness needs at least one scenario")
@@ -58,6 +65,7 @@ class RolloutFitness:
         self.flight_model = flight_model
         self.max_steps = max_steps
         self.env_kwargs = dict(env_kwargs or {})
+        self.trim = trim
         self._envs: dict[str, gymnasium.Env] = {}
 
     @classmethod
@@ -66,9 +74,9 @@ class RolloutFitness:
         if section.team_prefix:
             return TeamRolloutFitness(section.env_id, section.scenarios, section.flight_model,
                                       section.env_kwargs, section.team_prefix,
-                                      section.others_tree)
+                                      section.others_tree, section.trim)
         return cls(section.env_id, section.scenarios, section.flight_model, section.max_steps,
-                   section.env_kwargs)
+                   section.env_kwargs, section.trim)
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
@@ -151,7 +159,8 @@ class RolloutFitness:
         })
 
     def describe(self, phenotype: str, seeds: tuple[int, ...]) -> dict[str, Any]:
-        """The tree as evolved, simplified and pruned (by traces of its episodes), with metrics."""
+        """The tree as evolved, simplified, pruned (by traces of its episodes) and, with
+        ``trim``, trimmed on the same episodes, with metrics."""
         tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
         simple = bt.simplify(tree, self.vocabulary)
         trace = bt.Trace(simple, record=False)  # one trace over all the episodes
@@ -160,20 +169,48 @@ class RolloutFitness:
         # pruning can leave single-child composites behind: simplify once more
         pruned = bt.simplify(bt.prune(simple, trace), self.vocabulary)
         check = self(bt.to_text(pruned), seeds)
-        return {
-            "simplified": bt.to_text(simple),
-            "pruned": bt.to_text(pruned),
-            "metrics": (f"complexity/depth evolved {bt.complexity(tree)}/{bt.depth(tree)}, "
-                        f"simplified {bt.complexity(simple)}/{bt.depth(simple)}, pruned "
-                        f"{bt.complexity(pruned)}/{bt.depth(pruned)}"),
-            "pruned_fitness": f"{check.value:.4f} (success rate {check.extra['success_rate']:.2f})",
-        }
+        stages = {"evolved": tree, "simplified": simple, "pruned": pruned}
+        out = {"simplified": bt.to_text(simple), "pruned": bt.to_text(pruned),
+               "pruned_fitness": _fitness_note(check)}
+        if self.trim:
+            trimmed, fit, tried = self.trimmed(pruned, seeds, check)
+            stages["trimmed"] = trimmed
+            out |= {"trimmed": bt.to_text(trimmed), "trimmed_fitness": _fitness_note(fit),
+                    "trim_evaluations": tried}
+        out["metrics"] = "complexity/depth " + ", ".join(
+            f"{k} {bt.complexity(t)}/{bt.depth(t)}" for k, t in stages.items())
+        return out
+
+    def trimmed(self, tree: bt.Node, seeds: tuple[int, ...],
+                floor: Fitness) -> tuple[bt.Node, Fitness, int]:
+        """Greedy trim of ``tree``: the smallest reduction scoring at least ``floor`` (mean score
+        and success rate) on ``seeds`` replaces it, until none does. Returns the tree, its
+        fitness and the number of trees scored."""
+        seen: set[bt.Node] = {tree}
+        best = floor
+        while True:
+            for smaller in bt.reductions(tree):
+                smaller = bt.simplify(smaller, self.vocabulary)
+                if smaller in seen:
+                    continue
+                seen.add(smaller)
+                fit = self(bt.to_text(smaller), seeds)
+                if (fit.value >= floor.value
+                        and fit.extra["success_rate"] >= floor.extra["success_rate"]):
+                    tree, best = smaller, fit
+                    break
+            else:
+                return tree, best, len(seen) - 1
 
     def close(self) -> None:
         """Close the warm envs."""
         for env in self._envs.values():
             env.close()
         self._envs.clear()
+
+
+def _fitness_note(fit: Fitness) -> str:
+    return f"{fit.value:.4f} (success rate {fit.extra['success_rate']:.2f})"
 
 
 class TeamRolloutFitness(RolloutFitness):
@@ -189,8 +226,8 @@ class TeamRolloutFitness(RolloutFitness):
     def __init__(self, env_id: str = "recon_env:parallel_env",
                  scenarios: Sequence[str] = ("scenario4",), flight_model: str = "kinematic",
                  env_kwargs: dict[str, Any] | None = None, team_prefix: str = "blue",
-                 others_tree: str = "patrol") -> None:
-        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs)
+                 others_tree: str = "patrol", trim: bool = True) -> None:
+        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs, trim)
         self.team_prefix, self.others_tree = team_prefix, others_tree
 
     def env(self, scenario: str) -> Any:

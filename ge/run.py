@@ -4,7 +4,8 @@ The output folder (``[run] out`` or ``--out``) receives ``generations.jsonl``,
 ``generations.csv``, ``summary.json``, ``best.txt``, ``progress.png`` and ``checkpoints/``
 (see :mod:`ge.checkpoint`; ``resume=`` continues from one). With ``[evaluation]
 validation_episodes`` the result is the best candidate on the validation seeds, and the tree is
-pruned by its episodes there.
+pruned and trimmed by its episodes there. :func:`describe_run` does that last step again for a
+finished run (e.g. one made before trimming existed).
 """
 
 from __future__ import annotations
@@ -18,8 +19,14 @@ from typing import Any
 
 from tqdm import tqdm
 
-from ge.checkpoint import Checkpoint, Checkpointer
-from ge.config import RolloutSection, RunConfig, SantaFeSection
+from ge.checkpoint import (
+    Checkpoint,
+    Checkpointer,
+    CheckpointError,
+    latest_checkpoint,
+    write_atomically,
+)
+from ge.config import RolloutSection, RunConfig, SantaFeSection, load_config
 from ge.engine import Evolution, Individual, RunState
 from ge.evaluation import Executor
 from ge.executors import build_executor
@@ -139,8 +146,7 @@ def run_evolution(
             refiner.close()
     best = state.best
     summary = _summary(cfg, state, fitness, validated)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    (out / "best.txt").write_text(_best_text(summary))
+    _write_summary(out, summary)
     plot = plot_history(state.history, out / "progress.png",
                         title=f"{Path(cfg.path).stem}, seed {cfg.run.seed}")
     return RunResult(state, best, summary, out, plot)
@@ -184,6 +190,37 @@ def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction,
     describe = getattr(fitness, "describe", None)
     if describe is not None and best.phenotype is not None:
         summary["tree"] = describe(best.phenotype, seeds)
+    return summary
+
+
+def _write_summary(out: Path, summary: dict[str, Any]) -> None:
+    write_atomically(out / "summary.json", (json.dumps(summary, indent=2) + "\n").encode())
+    write_atomically(out / "best.txt", _best_text(summary).encode())
+
+
+def describe_run(out: str | Path, trim: bool = True) -> dict[str, Any]:
+    """Describe a finished run's pick again (simplify, prune and, with ``trim``, trim on the
+    seeds it was picked on) with the config of its newest checkpoint (else the config file its
+    summary names); rewrites ``summary.json`` and ``best.txt`` and returns the summary."""
+    out = Path(out)
+    summary_file = out / "summary.json"
+    if not summary_file.is_file():
+        raise FileNotFoundError(f"{out}: a finished run folder needs summary.json")
+    summary = json.loads(summary_file.read_text())
+    try:
+        cfg = latest_checkpoint(out).config
+    except CheckpointError:
+        cfg = load_config(summary["config"])
+    if not isinstance(cfg.fitness, RolloutSection) or summary["best_phenotype"] is None:
+        raise ValueError(f"{summary_file}: only a rollout run with a best tree can be described")
+    fitness = build_fitness(dataclasses.replace(
+        cfg, fitness=dataclasses.replace(cfg.fitness, trim=trim)))
+    seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(summary["generations"])
+    try:
+        summary["tree"] = fitness.describe(summary["best_phenotype"], seeds)
+    finally:
+        fitness.close()
+    _write_summary(out, summary)
     return summary
 
 

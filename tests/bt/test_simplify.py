@@ -121,3 +121,39 @@ def test_prune_removes_what_was_never_ticked(vocab):
         bt.prune(tree, [0] * 6)
     with pytest.raises(ValueError, match="3 counts for a tree of 6 nodes"):
         bt.prune(tree, [1, 1, 1])
+
+
+def test_reductions_are_every_tree_one_edit_smaller():
+    tree = bt.parse("fallback(sequence(c1, inverter(c2)), a1)")
+    got = [bt.to_text(t) for t in bt.reductions(tree)]
+    assert got == [
+        "a1",                                    # the root replaced by a child
+        "fallback(a1)",                          # a child dropped
+        "fallback(c1, a1)",                      # a composite replaced by a child
+        "sequence(c1, inverter(c2))",
+        "fallback(inverter(c2), a1)",
+        "fallback(sequence(c1), a1)",
+        "fallback(sequence(c1, inverter(c2)))",
+        "fallback(sequence(inverter(c2)), a1)",
+        "fallback(sequence(c1, c2), a1)",        # a decorator replaced by its child
+    ]
+    assert bt.reductions(bt.parse("c1")) == []
+
+
+def test_reductions_never_drop_a_child_of_a_parallel():
+    tree = bt.parse("parallel(success=2, failure=1, a1, a2)")
+    assert [bt.to_text(t) for t in bt.reductions(tree)] == ["a1", "a2"]
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_reductions_are_distinct_valid_smaller_trees_smallest_first(data, vocab, strategies):
+    tree = data.draw(strategies.tree(vocab, ALL_KINDS, max_depth=5), label="tree")
+    smaller = bt.reductions(tree)
+    sizes = [bt.complexity(t) for t in smaller]
+    assert sizes == sorted(sizes) and all(s < bt.complexity(tree) for s in sizes)
+    assert len(set(smaller)) == len(smaller) and tree not in smaller
+    for t in smaller:
+        bt.bind(bt.parse(bt.to_text(t)), vocab)  # prints, parses and binds
+    if not tree.is_leaf:
+        assert set(tree.children) <= set(smaller)

@@ -53,3 +53,47 @@ def test_quickstart_config_runs_and_finds_a_mission_tree(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["best_extra"]["success_rate"] == 1.0
     assert "pruned:" in capsys.readouterr().out
+
+
+ROLLOUT = """
+[run]
+seed = 3
+population = 8
+generations = 1
+[grammar]
+file = "recon"
+max_depth = 20
+[init]
+min_size = 12
+max_size = 30
+max_depth = 12
+[evaluation]
+episodes = 1
+seed = 100
+[fitness]
+kind = "rollout"
+scenarios = ["scenario1"]
+trim = false
+"""
+
+
+def test_describe_trims_a_finished_run_again(tmp_path, capsys):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(ROLLOUT)
+    out = tmp_path / "run"
+    assert main(["evolve", "--config", str(cfg), "--out", str(out), "--quiet"]) == 0
+    before = json.loads((out / "summary.json").read_text())
+    assert "pruned" in before["tree"] and "trimmed" not in before["tree"]
+    capsys.readouterr()
+    assert main(["describe", str(out)]) == 0
+    after = json.loads((out / "summary.json").read_text())
+    assert after["tree"]["pruned"] == before["tree"]["pruned"]
+    assert after["tree"]["trimmed"] in capsys.readouterr().out
+    assert "trimmed: " in (out / "best.txt").read_text()
+    assert {k: v for k, v in after.items() if k != "tree"} == {
+        k: v for k, v in before.items() if k != "tree"}
+
+
+def test_describe_names_a_folder_that_is_not_a_finished_run(tmp_path, capsys):
+    assert main(["describe", str(tmp_path)]) == 2
+    assert f"{tmp_path}: a finished run folder needs summary.json" in capsys.readouterr().err

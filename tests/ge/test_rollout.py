@@ -9,6 +9,7 @@ from ge.config import parse_config
 from ge.engine import Evolution
 from ge.evaluation import SerialExecutor, evaluate_safely
 from ge.executors.pool import PoolExecutor
+from ge.fitness import Fitness
 from ge.rollout import VARIANT_POOL, RolloutFitness
 from ge.run import run_evolution
 
@@ -54,12 +55,42 @@ def test_pickling_drops_the_warm_env(fitness):
     assert clone(GOOD, (100,)) == fitness(GOOD, (100,))
 
 
-def test_describe_simplifies_and_prunes_without_changing_the_score(fitness):
+def test_describe_simplifies_prunes_and_trims_without_losing_score(fitness):
     padded = GOOD.replace("search_area)", "inverter(inverter(search_area)), climb)")
     info = fitness.describe(padded, (100,))
-    pruned = bt.parse(info["pruned"])
-    assert bt.complexity(pruned) < bt.complexity(bt.parse(padded))
+    pruned, trimmed = bt.parse(info["pruned"]), bt.parse(info["trimmed"])
+    assert bt.complexity(trimmed) < bt.complexity(pruned) < bt.complexity(bt.parse(padded))
     assert fitness(info["pruned"], (100,)).value == fitness(padded, (100,)).value
+    floor, got = fitness(info["pruned"], (100,)), fitness(info["trimmed"], (100,))
+    assert got.value >= floor.value and got.extra["success_rate"] >= floor.extra["success_rate"]
+    assert info["trim_evaluations"] > 0 and "trimmed " in info["metrics"]
+    untrimmed = RolloutFitness(scenarios=("scenario1",), trim=False)
+    try:
+        assert "trimmed" not in untrimmed.describe(padded, (100,))
+    finally:
+        untrimmed.close()
+
+
+class LeafScore(RolloutFitness):
+    """Scores 1 (a success) when the tree holds leaves a and c, else 0; flies nothing."""
+
+    vocabulary = None
+
+    def __call__(self, phenotype, seeds):
+        names = {n.name for n in bt.parse(phenotype).walk() if n.is_leaf}
+        ok = float({"a", "c"} <= names)
+        return Fitness(ok, {"success_rate": ok})
+
+
+def test_trim_drops_nodes_greedily_while_the_score_holds():
+    scorer = LeafScore()
+    tree = bt.parse("fallback(sequence(a, b), inverter(d), c, e)")
+    trimmed, fit, tried = scorer.trimmed(tree, (1,), scorer("fallback(a, c)", (1,)))
+    assert bt.to_text(trimmed) == "fallback(a, c)" and fit.value == 1.0
+    assert tried > 3  # the smaller trees without a or c were scored and refused
+    stuck, _, _ = scorer.trimmed(bt.parse("fallback(a, c)"), (1,), Fitness(1.0, {
+        "success_rate": 1.0}))
+    assert bt.to_text(stuck) == "fallback(a, c)"
 
 
 def test_recon_evolution_is_the_same_serial_and_pooled():
