@@ -122,11 +122,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     s = result.summary
     value = "none valid" if s["best_fitness"] is None else f"{s['best_fitness']:.4g}"
-    print(f"best fitness: {value}  (seed {s['seed']}, "
+    print(f"{'best fitness:':17} {value}  (seed {s['seed']}, "
           f"{s['evaluations']} evaluations, {s['wall_time']:.1f} s)")
-    print(f"best tree:    {s['best_phenotype']}")
+    print(f"{'best tree:':17} {s['best_phenotype']}")
     _print_tree(s)
-    print(f"log:          {result.out / 'generations.jsonl'} (and .csv)")
-    print(f"plot:         {result.plot}")
-    print(f"summary:      {result.out / 'summary.json'}")
+    print(f"{'log:':17} {result.out / 'generations.jsonl'} (and .csv)")
+    print(f"{'plot:':17} {result.plot}")
+    print(f"{'summary:':17} {result.out / 'summary.json'}")
     return 0
