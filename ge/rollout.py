@@ -17,9 +17,11 @@ most-recently-used pool.
 
 :meth:`RolloutFitness.describe` turns the run's pick into the tree users read: simplified (same
 behaviour), pruned (drops what its episodes never ticked) and, with ``trim``, trimmed: greedily,
-the smallest tree one edit smaller (``bt.reductions``) that scores no worse on the same
-episodes -- mean score and success rate both at least the pruned tree's -- replaces it, until
-none does. Trimming is the parsimony step that needs the env, so it lives here, not in bt.
+the smallest tree one edit smaller (``bt.reductions``) that does no worse than the pruned tree
+on any of the same episodes (score at least as high, no success lost) replaces it, until none
+does. Episode by episode, not on the mean: a mean lets a trim trade a loss on one map for a gain
+on another, which fits the pick's episodes rather than the family. Trimming is the parsimony
+step that needs the env, so it lives here, not in bt.
 """
 
 from __future__ import annotations
@@ -183,9 +185,9 @@ class RolloutFitness:
 
     def trimmed(self, tree: bt.Node, seeds: tuple[int, ...],
                 floor: Fitness) -> tuple[bt.Node, Fitness, int]:
-        """Greedy trim of ``tree``: the smallest reduction scoring at least ``floor`` (mean score
-        and success rate) on ``seeds`` replaces it, until none does. Returns the tree, its
-        fitness and the number of trees scored."""
+        """Greedy trim of ``tree``: the smallest reduction that does no worse than ``floor`` on
+        any of its episodes (score at least as high, no success lost) replaces it, until none
+        does. Returns the tree, its fitness and the number of trees scored."""
         seen: set[bt.Node] = {tree}
         best = floor
         while True:
@@ -195,8 +197,7 @@ class RolloutFitness:
                     continue
                 seen.add(smaller)
                 fit = self(bt.to_text(smaller), seeds)
-                if (fit.value >= floor.value
-                        and fit.extra["success_rate"] >= floor.extra["success_rate"]):
+                if _no_worse(fit, floor):
                     tree, best = smaller, fit
                     break
             else:
@@ -207,6 +208,13 @@ class RolloutFitness:
         for env in self._envs.values():
             env.close()
         self._envs.clear()
+
+
+def _no_worse(fit: Fitness, floor: Fitness) -> bool:
+    """Episode by episode: ``fit`` scores at least ``floor`` and succeeds wherever it did."""
+    return all(new["score"] >= old["score"]
+               and (new["outcome"] == "success" or old["outcome"] != "success")
+               for new, old in zip(fit.extra["episodes"], floor.extra["episodes"], strict=True))
 
 
 def _fitness_note(fit: Fitness) -> str:

@@ -72,25 +72,37 @@ def test_describe_simplifies_prunes_and_trims_without_losing_score(fitness):
 
 
 class LeafScore(RolloutFitness):
-    """Scores 1 (a success) when the tree holds leaves a and c, else 0; flies nothing."""
+    """Flies nothing. Episode 1 scores 1 (a success) when the tree holds leaf a, episode 2 when
+    it holds c; a tree with both but without t trades: episode 1 scores 0.5 (still a success),
+    episode 2 scores 3."""
 
     vocabulary = None
 
     def __call__(self, phenotype, seeds):
         names = {n.name for n in bt.parse(phenotype).walk() if n.is_leaf}
-        ok = float({"a", "c"} <= names)
-        return Fitness(ok, {"success_rate": ok})
+        one, two = float("a" in names), float("c" in names)
+        if one and two and "t" not in names:
+            one, two = 0.5, 3.0
+        episodes = [{"score": x, "outcome": "success" if x else "shot_down"} for x in (one, two)]
+        return Fitness((one + two) / 2, {"success_rate": (one > 0) / 2 + (two > 0) / 2,
+                                         "episodes": episodes})
 
 
-def test_trim_drops_nodes_greedily_while_the_score_holds():
+def test_trim_drops_nodes_greedily_while_every_episode_holds():
     scorer = LeafScore()
-    tree = bt.parse("fallback(sequence(a, b), inverter(d), c, e)")
-    trimmed, fit, tried = scorer.trimmed(tree, (1,), scorer("fallback(a, c)", (1,)))
-    assert bt.to_text(trimmed) == "fallback(a, c)" and fit.value == 1.0
-    assert tried > 3  # the smaller trees without a or c were scored and refused
-    stuck, _, _ = scorer.trimmed(bt.parse("fallback(a, c)"), (1,), Fitness(1.0, {
-        "success_rate": 1.0}))
-    assert bt.to_text(stuck) == "fallback(a, c)"
+    tree = bt.parse("fallback(sequence(a, b), inverter(d), c, e, t)")
+    trimmed, fit, tried = scorer.trimmed(tree, (1, 2), scorer(bt.to_text(tree), (1, 2)))
+    assert bt.to_text(trimmed) == "fallback(a, c, t)" and fit.value == 1.0
+    assert tried > 3  # the smaller trees without a, c or t were scored and refused
+
+
+def test_trim_never_trades_one_episode_for_another():
+    scorer = LeafScore()
+    assert scorer("fallback(a, c)", (1, 2)).value > scorer("fallback(a, c, t)", (1, 2)).value
+    tree = bt.parse("fallback(a, c, t)")  # dropping t: a better mean, the same success rate,
+    # but a worse episode 1
+    trimmed, _, _ = scorer.trimmed(tree, (1, 2), scorer(bt.to_text(tree), (1, 2)))
+    assert trimmed == tree
 
 
 def test_recon_evolution_is_the_same_serial_and_pooled():
