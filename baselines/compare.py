@@ -4,12 +4,13 @@
         --scenarios scenario1 scenario3 --seeds 30 --flight-models kinematic --out results/cmp
 
 Trees are shipped baseline names, tree files (bt text form) or ge run folders (their
-``summary.json``: the simplified and pruned best tree); ``ppo:FOLDER`` (or a path to its
+``summary.json``: the trimmed, else pruned, best tree); ``ppo:FOLDER`` (or a path to its
 ``model.zip``) is a policy trained by :mod:`baselines.ppo` (needs stable-baselines3), flown on the
 same episodes, with "-" for nodes and depth. Scenarios are built-in names or TOML
-paths; ``--heldout N`` adds N held-out variants of each (:mod:`recon_env.variants`). Every tree
-plays the same seeds. Episodes run in a process pool with one warm env per worker and
-(scenario, flight model). Writes ``compare.md`` and ``compare.csv`` and prints the Markdown.
+paths; ``--heldout N`` adds N held-out variants of each (:mod:`recon_env.variants`), each played
+on ``--heldout-seeds M`` seeds (default: ``--seeds``). Every tree plays the same seeds.
+Episodes run in a process pool with one warm env per worker and (scenario, flight model).
+Writes ``compare.md`` and ``compare.csv`` and prints the Markdown.
 
 Statistics: success rate with a 95 % Wilson interval; mean mission score +/- the half-width of
 a normal-approximation 95 % interval (1.96 s / sqrt(n)).
@@ -150,26 +151,30 @@ def summarise(entry: Entry, scenario: str, flight_model: str,
     return row
 
 
-def compare(entries: Sequence[Entry], scenarios: Sequence[tuple[str, Scenario]],
-            seeds: Sequence[int], flight_models: Sequence[str], workers: int = 1
-            ) -> list[dict[str, Any]]:
+Cases = Sequence[tuple[str, Scenario, Sequence[int] | None]]
+
+
+def compare(entries: Sequence[Entry], scenarios: Cases, seeds: Sequence[int],
+            flight_models: Sequence[str], workers: int = 1) -> list[dict[str, Any]]:
     """Play every entry on every (scenario, flight model, seed); one row per entry, scenario
-    label and flight model (scenarios sharing a label, such as held-out variants, are pooled)."""
+    label and flight model (scenarios sharing a label, such as held-out variants, are pooled).
+    ``scenarios`` are (label, scenario, its own seeds or None for ``seeds``)."""
+    cells = [(label, sc, own or seeds) for label, sc, own in scenarios]
     tasks = [(e, sc, fm, seed) for e in entries for fm in flight_models
-             for _, sc in scenarios for seed in seeds]
+             for _, sc, cell_seeds in cells for seed in cell_seeds]
     if workers > 1:
         with ProcessPoolExecutor(workers) as pool:
             missions = list(pool.map(_task, tasks, chunksize=max(1, len(tasks) // (8 * workers))))
     else:
         missions = [_task(t) for t in tasks]
-    labels = list(dict.fromkeys(label for label, _ in scenarios))
+    labels = list(dict.fromkeys(label for label, _, _ in cells))
     rows, i = [], 0
     for e in entries:
         for fm in flight_models:
             pooled: dict[str, list[dict[str, Any]]] = {label: [] for label in labels}
-            for label, _ in scenarios:
-                pooled[label] += missions[i:i + len(seeds)]
-                i += len(seeds)
+            for label, _, cell_seeds in cells:
+                pooled[label] += missions[i:i + len(cell_seeds)]
+                i += len(cell_seeds)
             rows += [summarise(e, label, fm, pooled[label]) for label in labels]
     return rows
 
@@ -206,14 +211,17 @@ def write_tables(rows: Sequence[dict[str, Any]], out: Path) -> tuple[Path, Path]
     return md, csv_path
 
 
-def scenario_list(names: Sequence[str], heldout: int) -> list[tuple[str, Scenario]]:
-    """(label, scenario) for each named scenario, then its ``heldout`` held-out variants,
-    labelled ``NAME held-out (xN)`` so that the table pools them."""
-    out = []
+def scenario_list(names: Sequence[str], heldout: int,
+                  heldout_seeds: Sequence[int] | None = None) -> list[tuple[
+                      str, Scenario, Sequence[int] | None]]:
+    """(label, scenario, seeds) for each named scenario, then its ``heldout`` held-out variants,
+    labelled ``NAME held-out (xN)`` so that the table pools them. The variants play
+    ``heldout_seeds`` (None: the comparison's seeds), the scenarios themselves its seeds."""
+    out: list[tuple[str, Scenario, Sequence[int] | None]] = []
     for name in names:
         base = recon_env.load_scenario(name)
-        out.append((base.name, base))
-        out += [(f"{base.name} held-out (x{heldout})", v)
+        out.append((base.name, base, None))
+        out += [(f"{base.name} held-out (x{heldout})", v, heldout_seeds)
                 for v in heldout_variants(base, heldout)]
     return out
 
@@ -229,12 +237,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--flight-models", nargs="+", default=["kinematic"],
                     choices=recon_env.flight.FLIGHT_MODELS)
     ap.add_argument("--heldout", type=int, default=0, help="held-out variants per scenario")
+    ap.add_argument("--heldout-seeds", type=int,
+                    help="episodes per held-out variant: seeds from --first-seed (default: "
+                         "--seeds)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", type=Path, default=Path("results/compare"))
     args = ap.parse_args(argv)
     entries = [load_entry(t) for t in args.trees]
-    seeds = range(args.first_seed, args.first_seed + args.seeds)
-    rows = compare(entries, scenario_list(args.scenarios, args.heldout), list(seeds),
+    seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    heldout_seeds = (None if args.heldout_seeds is None else
+                     list(range(args.first_seed, args.first_seed + args.heldout_seeds)))
+    rows = compare(entries, scenario_list(args.scenarios, args.heldout, heldout_seeds), seeds,
                    args.flight_models, args.workers)
     md, csv_path = write_tables(rows, args.out)
     print(to_markdown(rows))

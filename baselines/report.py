@@ -57,6 +57,7 @@ class Experiment:
     baselines: tuple[str, ...] = ("baseline",)
     eval_seeds: int = 30
     heldout: int = 5
+    heldout_seeds: int = 0  # episodes per held-out variant (0: eval_seeds)
     flight_models: tuple[str, ...] = ("kinematic",)
     out: str = "results"
     report: str = ""
@@ -95,9 +96,11 @@ def load_experiment(name_or_path: str | Path) -> Experiment:
     if not Path(exp.ge_config).is_absolute() and beside.is_file():
         exp = dataclasses.replace(exp, ge_config=str(beside))
     bad = [f for f in exp.flight_models if f not in recon_env.flight.FLIGHT_MODELS]
-    if bad or not exp.ge_seeds or exp.eval_seeds < 1 or exp.heldout < 0:
+    if (bad or not exp.ge_seeds or exp.eval_seeds < 1 or exp.heldout < 0
+            or exp.heldout_seeds < 0):
         raise ExperimentError(f"{path}: [experiment]: need ge_seeds, eval_seeds >= 1, heldout >= "
-                              f"0 and flight_models among {recon_env.flight.FLIGHT_MODELS}")
+                              f"0, heldout_seeds >= 0 and flight_models among "
+                              f"{recon_env.flight.FLIGHT_MODELS}")
     return exp
 
 
@@ -220,7 +223,8 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
         f"# {exp.title}", "", exp.notes.strip(), "",
         f"Regenerate: `{command}`", "",
         f"GE config `{os.path.relpath(exp.ge_config)}`, seeds {list(exp.ge_seeds)}; evaluation on "
-        f"{exp.eval_seeds} seeds per scenario, {exp.heldout} held-out variants, flight models "
+        f"{exp.eval_seeds} seeds of the scenario and {exp.heldout} held-out variants x "
+        f"{exp.heldout_seeds or exp.eval_seeds} seeds, flight models "
         f"{', '.join(exp.flight_models)}.", "",
         "## Evolution", "",
         f"![per-generation progress]({plot.name})", "",
@@ -266,7 +270,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     exp = load_experiment(args.config)
     runs = run_dirs(exp, args.reuse, args.workers)
     entries = [load_entry(b) for b in exp.baselines] + [load_entry(str(r)) for r in runs]
-    rows = compare(entries, scenario_list([training_scenario(exp)], exp.heldout),
+    heldout_seeds = list(range(exp.heldout_seeds)) if exp.heldout_seeds else None
+    rows = compare(entries, scenario_list([training_scenario(exp)], exp.heldout, heldout_seeds),
                    list(range(exp.eval_seeds)), exp.flight_models, args.workers or 2)
     report = Path(exp.report or Path(exp.out) / exp.name / "report.md")
     command = f"python -m baselines.report --config {args.config}"

@@ -84,12 +84,28 @@ def test_compare_same_seeds_serial_and_pool():
                                          "timeout", "other")) == r["episodes"]
 
 
+def test_held_out_variants_can_play_their_own_seeds():
+    entries = [Entry("baseline", load_tree("baseline"))]
+    rows = compare(entries, scenario_list(["scenario1"], heldout=3, heldout_seeds=[0]), [0, 1],
+                   ["kinematic"])
+    assert [(r["scenario"], r["episodes"]) for r in rows] == [
+        ("scenario1", 2), ("scenario1 held-out (x3)", 3)]
+    same = compare(entries, scenario_list(["scenario1"], heldout=3), [0], ["kinematic"])
+    assert same[1] == rows[1]  # seed 0 of each variant either way
+
+
 def test_cli_writes_tables_and_reads_run_folders(tmp_path, capsys):
     run = tmp_path / "run1"
     run.mkdir()
     (run / "summary.json").write_text(json.dumps({
         "best_phenotype": "follow_route", "tree": {"pruned": "sequence(follow_route, climb)"}}))
     assert load_entry(str(run)).text == "sequence(follow_route, climb)"
+    trimmed = tmp_path / "run2"
+    trimmed.mkdir()
+    (trimmed / "summary.json").write_text(json.dumps({
+        "best_phenotype": "follow_route", "tree": {"pruned": "sequence(follow_route, climb)",
+                                                   "trimmed": "climb"}}))
+    assert load_entry(str(trimmed)).text == "climb"
     main(["--trees", "baseline", str(run), "--scenarios", "scenario1", "--seeds", "2",
           "--workers", "1", "--out", str(tmp_path / "out")])
     md = (tmp_path / "out" / "compare.md").read_text()

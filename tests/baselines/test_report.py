@@ -49,13 +49,15 @@ ge_config = "{tmp_path / 'tiny.toml'}"
 ge_seeds = [1, 2]
 eval_seeds = 2
 heldout = 1
+heldout_seeds = 1
 out = "{tmp_path / 'results'}"
 report = "{tmp_path / 'docs' / 'tiny.md'}"
 """)
     assert main(["--config", str(exp), "--workers", "1"]) == 0
     report = (tmp_path / "docs" / "tiny.md").read_text()
     assert "# Tiny experiment" in report and "## Verdict" in report
-    assert "| baseline | scenario1 |" in report and "scenario1 held-out (x1)" in report
+    assert "| baseline | scenario1 | kinematic | 2 |" in report
+    assert "| baseline | scenario1 held-out (x1) | kinematic | 1 |" in report
     assert "ge-seed1 (evolved)" in report and "ge-seed2 (evolved)" in report
     assert (tmp_path / "docs" / "tiny_progress.png").read_bytes()[:4] == b"\x89PNG"
     # --reuse reads the runs instead of evolving again
@@ -70,6 +72,10 @@ def test_bad_experiment_config(tmp_path):
     bad.write_text('[experiment]\nname = "x"\ntitle = "t"\nge_config = "q"\nge_seeds = [1]\n'
                    'colour = "red"\n')
     with pytest.raises(ExperimentError, match=r"bad\.toml.*unknown key\(s\) colour"):
+        load_experiment(bad)
+    bad.write_text('[experiment]\nname = "x"\ntitle = "t"\nge_config = "q"\nge_seeds = [1]\n'
+                   'heldout_seeds = -1\n')
+    with pytest.raises(ExperimentError, match=r"bad\.toml.*heldout_seeds >= 0"):
         load_experiment(bad)
     with pytest.raises(ExperimentError, match="no such experiment config"):
         load_experiment(tmp_path / "none.toml")
