@@ -205,7 +205,6 @@ def prune(tree: Node, trace: Trace | Sequence[int]) -> Node:
     return pruned
 
 
-
 def reductions(tree: Node) -> list[Node]:
     """Every distinct tree one edit smaller than ``tree``, smallest first: a composite or
     decorator replaced by one of its children, or one child dropped from a sequence or fallback

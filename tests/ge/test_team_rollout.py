@@ -37,3 +37,10 @@ def test_team_config_needs_a_factory(tmp_path):
     bad.write_text(content)
     with pytest.raises(ConfigError, match="module:function"):
         load_config(bad)
+
+
+def test_a_team_tree_is_described_and_trimmed_like_a_single_one():
+    fit = TeamRolloutFitness()
+    info = fit.describe(BASELINE_LIKE, (0,))
+    floor, got = fit(info["pruned"], (0,)), fit(info["trimmed"], (0,))
+    assert got.value >= floor.value and got.extra["complexity"] <= floor.extra["complexity"]
