@@ -217,6 +217,8 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
     best_i = pick_run(summaries)
     best_text = load_entry(str(runs[best_i])).text
     base_text = load_tree(exp.baselines[0])
+    steps = ("simplified, pruned and trimmed" if "trimmed" in summaries[best_i].get("tree", {})
+             else "simplified and pruned")
     firsts = [s.get("first_success_generation") for s in summaries]
     found = sum(f is not None and f > 0 for f in firsts)
     lines = [
@@ -246,7 +248,7 @@ def write_report(exp: Experiment, runs: Sequence[Path], rows: Sequence[dict[str,
     lines += ["", f"{found} of {len(runs)} runs bred a tree that succeeded on every training "
               "episode of a generation after generation 0.", "",
               "## Best evolved tree and the baseline", "",
-              f"Best evolved ({runs[best_i].name}, simplified, pruned and trimmed; picked on "
+              f"Best evolved ({runs[best_i].name}, {steps}; picked on "
               f"{summaries[best_i].get('selected_on', 'training')}, fitness "
               f"{summaries[best_i]['best_fitness']:.3f}, before any row below was flown):", "",
               "```", bt.to_pretty(bt.parse(best_text)).rstrip(), "```", "",

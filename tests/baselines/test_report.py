@@ -59,6 +59,7 @@ report = "{tmp_path / 'docs' / 'tiny.md'}"
     assert "| baseline | scenario1 | kinematic | 2 |" in report
     assert "| baseline | scenario1 held-out (x1) | kinematic | 1 |" in report
     assert "ge-seed1 (evolved)" in report and "ge-seed2 (evolved)" in report
+    assert "simplified, pruned and trimmed; picked on" in report
     assert (tmp_path / "docs" / "tiny_progress.png").read_bytes()[:4] == b"\x89PNG"
     # --reuse reads the runs instead of evolving again
     mtime = (tmp_path / "results" / "tiny" / "ge-seed1" / "summary.json").stat().st_mtime
