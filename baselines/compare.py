@@ -151,15 +151,15 @@ def summarise(entry: Entry, scenario: str, flight_model: str,
     return row
 
 
-Cases = Sequence[tuple[str, Scenario, Sequence[int] | None]]
+Case = tuple[str, Scenario, Sequence[int] | None]  # label, scenario, own seeds (None: shared)
 
 
-def compare(entries: Sequence[Entry], scenarios: Cases, seeds: Sequence[int],
+def compare(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: Sequence[int],
             flight_models: Sequence[str], workers: int = 1) -> list[dict[str, Any]]:
     """Play every entry on every (scenario, flight model, seed); one row per entry, scenario
     label and flight model (scenarios sharing a label, such as held-out variants, are pooled).
     ``scenarios`` are (label, scenario, its own seeds or None for ``seeds``)."""
-    cells = [(label, sc, own or seeds) for label, sc, own in scenarios]
+    cells = [(label, sc, seeds if own is None else own) for label, sc, own in scenarios]
     tasks = [(e, sc, fm, seed) for e in entries for fm in flight_models
              for _, sc, cell_seeds in cells for seed in cell_seeds]
     if workers > 1:
@@ -212,12 +212,11 @@ def write_tables(rows: Sequence[dict[str, Any]], out: Path) -> tuple[Path, Path]
 
 
 def scenario_list(names: Sequence[str], heldout: int,
-                  heldout_seeds: Sequence[int] | None = None) -> list[tuple[
-                      str, Scenario, Sequence[int] | None]]:
+                  heldout_seeds: Sequence[int] | None = None) -> list[Case]:
     """(label, scenario, seeds) for each named scenario, then its ``heldout`` held-out variants,
     labelled ``NAME held-out (xN)`` so that the table pools them. The variants play
     ``heldout_seeds`` (None: the comparison's seeds), the scenarios themselves its seeds."""
-    out: list[tuple[str, Scenario, Sequence[int] | None]] = []
+    out: list[Case] = []
     for name in names:
         base = recon_env.load_scenario(name)
         out.append((base.name, base, None))
@@ -243,6 +242,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", type=Path, default=Path("results/compare"))
     args = ap.parse_args(argv)
+    if args.heldout_seeds is not None and args.heldout_seeds < 1:
+        ap.error(f"--heldout-seeds must be at least 1, got {args.heldout_seeds}")
     entries = [load_entry(t) for t in args.trees]
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     heldout_seeds = (None if args.heldout_seeds is None else

@@ -92,6 +92,8 @@ def test_held_out_variants_can_play_their_own_seeds():
         ("scenario1", 2), ("scenario1 held-out (x3)", 3)]
     same = compare(entries, scenario_list(["scenario1"], heldout=3), [0], ["kinematic"])
     assert same[1] == rows[1]  # seed 0 of each variant either way
+    with pytest.raises(SystemExit):
+        main(["--trees", "baseline", "--heldout", "1", "--heldout-seeds", "0"])
 
 
 def test_cli_writes_tables_and_reads_run_folders(tmp_path, capsys):
