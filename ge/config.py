@@ -254,7 +254,7 @@ def validate(cfg: RunConfig) -> RunConfig:
         _check(0.0 <= value <= 1.0, p, f"[variation] {key}", "in [0, 1]", value)
     _check(v.crossover_points >= 1, p, "[variation] crossover_points", ">= 1", v.crossover_points)
     _check(v.max_retries >= 0, p, "[variation] max_retries", ">= 0", v.max_retries)
-    _one_of(p, "[selection] method", s.method, ("tournament", "roulette"))
+    _one_of(p, "[selection] method", s.method, ("tournament", "roulette", "lexicase"))
     _one_of(p, "[selection] replacement", s.replacement, ("generational", "steady_state"))
     _check(s.tournament_size >= 1, p, "[selection] tournament_size", ">= 1", s.tournament_size)
     _check(0.0 < s.tournament_prob <= 1.0, p, "[selection] tournament_prob", "in (0, 1]",

@@ -26,11 +26,11 @@ import numpy as np
 from ge import operators as ops
 from ge.config import RunConfig
 from ge.evaluation import EvalStats, Evaluator, Executor, Measure, SerialExecutor, Task
-from ge.fitness import Fitness, FitnessFunction
+from ge.fitness import Fitness, FitnessFunction, case_scores
 from ge.grammar import Grammar, load_grammar
 from ge.initialisation import Initialiser
 from ge.mapper import Mapper
-from ge.selection import rank_order, roulette, tournament
+from ge.selection import lexicase, rank_order, roulette, tournament
 from ge.stats import generation_record
 
 
@@ -181,6 +181,8 @@ class Evolution:
         fits = [i.fitness for i in pop]
         if s.method == "roulette":
             return roulette(fits, n, rng)
+        if s.method == "lexicase":
+            return lexicase(fits, n, rng)
         return tournament(rank_order(fits, s.tie_break), n, s.tournament_size,
                           s.tournament_prob, rng)
 
@@ -321,7 +323,7 @@ def _simplest_within_one_se(ranked: list[Individual], tie_break: tuple[str, ...]
     value lies within one standard error of the best's moves to the front. The standard error
     comes from the best's per-episode scores (``extra["episodes"][k]["score"]``); none: 0."""
     best = ranked[0].fitness
-    scores = [ep["score"] for ep in best.extra.get("episodes", ())]
+    scores = case_scores(best)
     se = statistics.stdev(scores) / math.sqrt(len(scores)) if len(scores) > 1 else 0.0
     near = [i for i in ranked if i.fitness.value >= best.value - se]
     pick = min(near, key=lambda i: tuple(i.fitness.get(name) for name in tie_break))

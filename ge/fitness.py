@@ -4,7 +4,8 @@ A fitness function is any callable ``f(phenotype, seeds) -> Fitness | float``: `
 the evaluation seeds of the current generation (the same for every individual; empty for a
 deterministic fitness). Larger values are better. Extra fields travel with the value into the
 logs; ``complexity`` and ``depth`` there are the tie-breaks of selection, and
-``success_rate`` feeds the population's success rate.
+``success_rate`` feeds the population's success rate; ``episodes``, a list of per-case
+records with a ``score``, is what lexicase selection and the one-standard-error pick read.
 """
 
 from __future__ import annotations
@@ -44,6 +45,11 @@ class FitnessFunction(Protocol):
     """What the engine calls for each distinct phenotype of a generation."""
 
     def __call__(self, phenotype: str, seeds: tuple[int, ...]) -> Fitness | float: ...
+
+
+def case_scores(fitness: Fitness) -> tuple[float, ...]:
+    """The per-case scores of ``fitness``: ``extra["episodes"][k]["score"]`` (empty if none)."""
+    return tuple(float(ep["score"]) for ep in fitness.extra.get("episodes", ()))
 
 
 def as_fitness(result: Fitness | float) -> Fitness:

@@ -1,8 +1,17 @@
-"""Parent selection (tournament with a win probability, roulette) and the ranking of individuals.
+"""Parent selection (tournament with a win probability, roulette, epsilon-lexicase) and the
+ranking of individuals.
 
 Individuals are ranked by fitness value first, then by the tie-breaks in order (default:
 lower ``complexity``, then lower ``depth``, as in the thesis), read from the fitness's extra
 fields. Ties after that keep population order, so selection is deterministic for a seed.
+
+Epsilon-lexicase (La Cava, Spector and Danai 2016) selects on the per-case scores instead of
+their mean: each selection walks the cases in a fresh random order and keeps only the
+individuals within epsilon (the population's median absolute deviation on that case) of the
+pool's best there. A tree that solves cases the mean-best trees fail, such as the episodes
+with a SAM site on the way, keeps being chosen although its mean is lower; this is what keeps a
+population from converging on one local maximum. Written here because it is a few lines of
+numpy over the score matrix and no maintained library offers it for our fitness objects.
 """
 
 from __future__ import annotations
@@ -11,7 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ge.fitness import Fitness
+from ge.fitness import Fitness, case_scores
 
 TIE_BREAKS = ("complexity", "depth")
 
@@ -50,3 +59,31 @@ def roulette(fitnesses: Sequence[Fitness], n: int, rng: np.random.Generator) -> 
     weights = np.where(ok, values - values[ok].min(), 0.0)
     weights[ok] += 1e-9 + 1e-6 * max(1.0, float(np.abs(values[ok]).max()))
     return rng.choice(len(values), size=n, p=weights / weights.sum())
+
+
+def lexicase(fitnesses: Sequence[Fitness], n: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` epsilon-lexicase selections over the per-case scores (:func:`case_scores`).
+
+    Individuals that failed never win unless all did. Several left after the last case: a
+    random one of them. (Taking the simplest there instead starves the population: measured
+    on the two-case ant of tests/ge/test_engine.py, runs stalled on their first local best.)
+    """
+    valid = [i for i, f in enumerate(fitnesses) if not f.failed]
+    if not valid:
+        return rng.integers(0, len(fitnesses), size=n)
+    rows = [case_scores(fitnesses[i]) for i in valid]
+    if len({len(r) for r in rows}) != 1 or not rows[0]:
+        raise ValueError("lexicase selection needs the same number of per-case scores "
+                         "(extra['episodes'][k]['score']) for every individual")
+    scores = np.array(rows, dtype=float)
+    epsilon = np.median(np.abs(scores - np.median(scores, axis=0)), axis=0)
+    picks = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        pool = np.arange(len(valid))
+        for case in rng.permutation(scores.shape[1]):
+            column = scores[pool, case]
+            pool = pool[column >= column.max() - epsilon[case]]
+            if len(pool) == 1:
+                break
+        picks[k] = valid[pool[rng.integers(len(pool))]]
+    return picks

@@ -233,3 +233,32 @@ def test_validation_runs_on_the_executor_it_is_given():
     checked = evolution.validate(SerialExecutor(other))
     assert {p for p, _ in other.calls} == {c.phenotype for c in checked}
     assert not [s for _, s in training.calls if s == (900, 901)]
+
+
+class TwoCaseAnt:
+    """Santa Fe with two cases for lexicase selection: pellets eaten in half the steps, and
+    in all of them."""
+
+    def __init__(self):
+        self.ant, self.half = SantaFeFitness(), SantaFeFitness(steps=300)
+
+    def __call__(self, phenotype, seeds):
+        fit, fast = self.ant(phenotype, seeds), self.half(phenotype, seeds)
+        return Fitness(fit.value, {**fit.extra, "episodes": [{"score": fast.value},
+                                                             {"score": fit.value}]})
+
+
+@pytest.mark.parametrize("replacement", ["generational", "steady_state"])
+def test_lexicase_runs_are_reproducible_and_improve(replacement):
+    cfg = config(run={"generations": 10, "seed": 9}, selection={"method": "lexicase",
+                                                    "replacement": replacement})
+    a = Evolution(cfg, TwoCaseAnt()).run()
+    assert history(a) == history(Evolution(cfg, TwoCaseAnt()).run())
+    assert a.history[-1]["mean"] > a.history[0]["mean"]
+    tournament = config(run={"generations": 10, "seed": 9}, selection={"replacement": replacement})
+    assert history(a) != history(Evolution(tournament, TwoCaseAnt()).run())
+
+
+def test_lexicase_on_a_fitness_without_cases_fails_loudly():
+    with pytest.raises(ValueError, match="per-case scores"):
+        Evolution(config(selection={"method": "lexicase"}), SantaFeFitness()).run()

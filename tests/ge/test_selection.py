@@ -1,9 +1,10 @@
-"""Ranking with tie-breaks, tournament win probabilities, roulette proportions."""
+"""Ranking with tie-breaks, tournament win probabilities, roulette proportions, lexicase."""
 
 import numpy as np
+import pytest
 
 from ge.fitness import Fitness
-from ge.selection import rank_order, roulette, tournament
+from ge.selection import lexicase, rank_order, roulette, tournament
 
 
 def fit(v, c=0, d=0):
@@ -43,3 +44,37 @@ def test_roulette_is_proportional_and_skips_failures():
     # shifted by the worst valid value: weights 0+, 2, -, 4
     assert picks[2] == 0
     assert abs(picks[1] - 2 / 6) < 0.015 and abs(picks[3] - 4 / 6) < 0.015
+
+
+def cases(*scores):
+    return Fitness(float(np.mean(scores)), {"episodes": [{"score": s} for s in scores]})
+
+
+def test_lexicase_keeps_choosing_the_specialist_the_mean_ranks_last():
+    # the generalist has the best mean; the specialist alone solves case 0 and is picked
+    # whenever case 0 comes first (a quarter of the time); the middling three never
+    pop = [cases(5, 5, 5, 5), cases(9, 0, 0, 0)] + [cases(3, 3, 3, 3)] * 3
+    picks = np.bincount(lexicase(pop, 8000, np.random.default_rng(3)), minlength=5) / 8000
+    assert abs(picks[1] - 0.25) < 0.02 and abs(picks[0] - 0.75) < 0.02
+    assert rank_order(pop).tolist()[-1] == 1
+
+
+def test_lexicase_counts_scores_within_the_median_absolute_deviation_as_ties():
+    # every case's scores spread by 1 (MAD 1): 9.5 ties with 10, 8.5 does not
+    pop = [cases(10, 10), cases(9.5, 9.5), cases(8.5, 8.5), cases(0, 0)]
+    picks = np.bincount(lexicase(pop, 4000, np.random.default_rng(4)), minlength=4) / 4000
+    assert abs(picks[0] - 0.5) < 0.03 and picks[2] == picks[3] == 0
+
+
+def test_lexicase_skips_failures_and_is_deterministic_for_a_seed():
+    pop = [Fitness.worst("x"), cases(1, 2, 3), cases(3, 2, 1)]
+    a = lexicase(pop, 500, np.random.default_rng(5))
+    assert 0 not in a and set(a.tolist()) == {1, 2}
+    assert a.tolist() == lexicase(pop, 500, np.random.default_rng(5)).tolist()
+    failed = [Fitness.worst("x"), Fitness.worst("y")]
+    assert set(lexicase(failed, 50, np.random.default_rng(6)).tolist()) <= {0, 1}
+
+
+def test_lexicase_without_per_case_scores_says_what_it_needs():
+    with pytest.raises(ValueError, match=r"extra\['episodes'\]"):
+        lexicase([fit(1.0), fit(2.0)], 3, np.random.default_rng(7))
