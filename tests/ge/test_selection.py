@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ge.fitness import Fitness
 from ge.selection import lexicase, rank_order, roulette, tournament
@@ -78,3 +80,15 @@ def test_lexicase_skips_failures_and_is_deterministic_for_a_seed():
 def test_lexicase_without_per_case_scores_says_what_it_needs():
     with pytest.raises(ValueError, match=r"extra\['episodes'\]"):
         lexicase([fit(1.0), fit(2.0)], 3, np.random.default_rng(7))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.lists(st.integers(-5, 5), min_size=3, max_size=3), min_size=2, max_size=12),
+       st.integers(0, 2**32 - 1))
+def test_every_lexicase_winner_is_within_epsilon_of_the_best_on_some_case(rows, seed):
+    pop = [cases(*row) for row in rows]
+    scores = np.array(rows, dtype=float)
+    epsilon = np.median(np.abs(scores - np.median(scores, axis=0)), axis=0)
+    top = scores.max(axis=0) - epsilon
+    for i in lexicase(pop, 20, np.random.default_rng(seed)):
+        assert (scores[i] >= top).any()
