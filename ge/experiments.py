@@ -9,9 +9,10 @@ folder; ``--jobs`` runs that many evolutions side by side. Columns: *best tree s
 rate 1 on the evaluation seeds), *new successful tree* (it succeeds and its fitness beats the
 best of generation 0, so it was not in generation 0), *success found after gen 0* (generation
 0 had no successful tree at all), the generation of the first success, and, for recon, the
-best tree's success rate on unseen seeds. ``--set section.key=value``
-overrides the config. The table goes to stdout and to ``OUT/table.md``, the per-run records to
-``OUT/runs.json``.
+success rate on unseen seeds of the tree users get (trimmed, else pruned, else as evolved) and
+its nodes. ``--set section.key=value`` overrides the config; ``--reuse`` reads the runs already
+finished in ``OUT`` (a variant family ``scenario1~*`` has the folder ``scenario1~all``). The
+table goes to stdout and to ``OUT/table.md``, the per-run records to ``OUT/runs.json``.
 """
 
 from __future__ import annotations
@@ -33,39 +34,48 @@ from ge.run import run_evolution
 
 
 def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str | None,
-            out: str, test_seeds: tuple[int, ...] = ()) -> dict[str, Any]:
-    """Run one evolution and return its record; ``test_seeds`` re-fly the best tree."""
+            out: str, test_seeds: tuple[int, ...] = (), reuse: bool = False) -> dict[str, Any]:
+    """Run one evolution (or, with ``reuse``, read the finished run in ``out``) and return its
+    record; ``test_seeds`` re-fly the tree users get (trimmed, else pruned, else as evolved)."""
     cfg = load_config(config, assignments).with_overrides(
         seed=seed, out=out, workers=1, progress=False)
     if scenario is not None:
         if not isinstance(cfg.fitness, RolloutSection):
             raise GEError(f"{config}: --scenarios needs a rollout fitness")
         cfg = replace(cfg, fitness=replace(cfg.fitness, scenarios=(scenario,)))
-    result = run_evolution(cfg, progress=False)
-    history, best = result.state.history, result.best
-    first = result.summary["first_success_generation"]
-    unseen = None
-    if isinstance(cfg.fitness, RolloutSection) and test_seeds and best.phenotype is not None:
+    folder = Path(out)
+    if reuse and (folder / "summary.json").is_file():
+        summary = json.loads((folder / "summary.json").read_text())
+        history = [json.loads(line) for line in
+                   (folder / "generations.jsonl").read_text().splitlines() if line]
+    else:
+        result = run_evolution(cfg, progress=False)
+        summary, history = result.summary, result.state.history
+    extra, tree = summary["best_extra"], summary.get("tree", {})
+    flown = tree.get("trimmed") or tree.get("pruned") or summary["best_phenotype"]
+    unseen = flown_complexity = None
+    if isinstance(cfg.fitness, RolloutSection) and test_seeds and flown is not None:
         from ge.rollout import RolloutFitness
 
-        check = RolloutFitness.from_section(cfg.fitness)(best.phenotype, tuple(test_seeds))
-        unseen = check.extra["success_rate"]
+        check = RolloutFitness.from_section(cfg.fitness)(flown, tuple(test_seeds))
+        unseen, flown_complexity = check.extra["success_rate"], check.extra["complexity"]
     return {
         "scenario": scenario or "-",
         "seed": seed,
-        "best_fitness": best.fitness.value,
-        "best_success": best.fitness.get("success_rate") >= 1.0,
-        "first_success": first,
+        "best_fitness": summary["best_fitness"],
+        "best_success": extra.get("success_rate", 0.0) >= 1.0,
+        "first_success": summary["first_success_generation"],
         "gen0_success": history[0]["successful"] > 0,
         "gen0_best": history[0]["best"],
-        "complexity": best.fitness.get("complexity"),
-        "depth": best.fitness.get("depth"),
+        "complexity": extra.get("complexity"),
+        "depth": extra.get("depth"),
         "unseen_success": unseen,
-        "evaluations": result.summary["evaluations"],
-        "wall_time": result.summary["wall_time"],
-        "best_phenotype": best.phenotype,
-        "pruned": result.summary.get("tree", {}).get("pruned"),
-        "trimmed": result.summary.get("tree", {}).get("trimmed"),
+        "flown_complexity": flown_complexity,
+        "evaluations": summary["evaluations"],
+        "wall_time": summary["wall_time"],
+        "best_phenotype": summary["best_phenotype"],
+        "pruned": tree.get("pruned"),
+        "trimmed": tree.get("trimmed"),
     }
 
 
@@ -82,8 +92,8 @@ def table(records: Sequence[dict[str, Any]]) -> str:
         "| scenario | runs | best tree succeeds | new successful tree | "
         "success found after gen 0 | "
         "first success gen (median, range) | gen 0 had success | best fitness | complexity | "
-        "depth | success on unseen seeds |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "depth | success on unseen seeds | per run | nodes flown |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for scenario in dict.fromkeys(r["scenario"] for r in records):
         rows = [r for r in records if r["scenario"] == scenario]
@@ -100,7 +110,8 @@ def table(records: Sequence[dict[str, Any]]) -> str:
             f"| {_mean_sd([r['best_fitness'] for r in rows])} "
             f"| {_mean_sd([r['complexity'] for r in rows])} "
             f"| {_mean_sd([r['depth'] for r in rows])} "
-            f"| {_mean_sd(unseen)} |"
+            f"| {_mean_sd(unseen)} | {' '.join(f'{u:.2f}' for u in unseen) or '-'} "
+            f"| {_mean_sd([r['flown_complexity'] for r in rows if r.get('flown_complexity')])} |"
         )
     return "\n".join(lines)
 
@@ -115,9 +126,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--out", default="runs/experiments")
     parser.add_argument("--test-seeds", type=int, nargs="*", default=list(range(1000, 1005)),
-                        help="recon: seeds the best tree is re-flown on (not used in evolution)")
+                        help="recon: seeds the run's tree is re-flown on (not used in evolution)")
     parser.add_argument("--set", dest="assignments", action="append", default=[],
                         metavar="SECTION.KEY=VALUE")
+    parser.add_argument("--reuse", action="store_true",
+                        help="read runs already finished in OUT instead of running them again")
     args = parser.parse_args(argv)
     scenarios = (args.scenarios or ["scenario1", "scenario2", "scenario3"]
                  if args.kind == "recon" else [None])
@@ -130,7 +143,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.out)
     test_seeds = tuple(args.test_seeds) if args.kind == "recon" else ()
     jobs = [(args.config, assignments, seed, scenario,
-             str(out / (scenario or args.kind) / f"seed{seed}"), test_seeds)
+             str(out / (scenario or args.kind).replace("*", "all") / f"seed{seed}"), test_seeds,
+             args.reuse)
             for scenario in scenarios for seed in range(1, args.seeds + 1)]
     records = []
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:

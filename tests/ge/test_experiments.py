@@ -1,10 +1,10 @@
 """The experiment table's columns count what they say."""
 
-from ge.experiments import table
+from ge.experiments import one_run, table
 
 RUN = {"scenario": "s1", "seed": 1, "best_fitness": 4.0, "best_success": True, "first_success": 3,
        "gen0_success": False, "gen0_best": 2.0, "complexity": 10, "depth": 3,
-       "unseen_success": 1.0}
+       "unseen_success": 1.0, "flown_complexity": 8}
 
 
 def row(records):
@@ -22,4 +22,22 @@ def test_columns():
     cells = row(records)
     assert cells[1:6] == ["4", "3/4", "2/4", "1/4", "0 (0-3)"]
     assert cells[6] == "2/4"
-    assert cells[-1].startswith("0.75 ± 0.50")
+    assert cells[-3].startswith("0.75 ± 0.50")
+    assert cells[-2] == "1.00 1.00 1.00 0.00"
+    assert cells[-1].startswith("8.00 ± 0.00")
+
+
+def test_a_reused_run_gives_the_record_of_the_run_that_made_it(tmp_path, monkeypatch):
+    import ge.experiments
+
+    quick = ("run.population=12", "run.generations=1", "evaluation.validation_episodes=2")
+    args = ("ge/configs/quickstart.toml", quick, 3, None, str(tmp_path / "seed3"), (1000,))
+    first = one_run(*args)
+    assert first["trimmed"] is not None and first["flown_complexity"] >= 1
+    assert first["unseen_success"] in (0.0, 1.0)
+
+    def no_evolution(*_, **__):
+        raise AssertionError("a reused run must not evolve again")
+
+    monkeypatch.setattr(ge.experiments, "run_evolution", no_evolution)
+    assert one_run(*args, reuse=True) == first
