@@ -9,9 +9,11 @@ Epsilon-lexicase (La Cava, Spector and Danai 2016) selects on the per-case score
 their mean: each selection walks the cases in a fresh random order and keeps only the
 individuals within epsilon (the population's median absolute deviation on that case) of the
 pool's best there. A tree that solves cases the mean-best trees fail, such as the episodes
-with a SAM site on the way, keeps being chosen although its mean is lower; this is what keeps a
-population from converging on one local maximum. Written here because it is a few lines of
-numpy over the score matrix and no maintained library offers it for our fitness objects.
+with a SAM site on the way, keeps being chosen although its mean is lower, which works against
+a population converging on one local maximum (measured in docs/ge.md, "Selection on
+scenario1's family": it helped there with 12 episodes a generation, not with 6). Written here
+because it is a few lines of numpy over the score matrix and no maintained library offers it
+for our fitness objects.
 """
 
 from __future__ import annotations
@@ -65,8 +67,8 @@ def lexicase(fitnesses: Sequence[Fitness], n: int, rng: np.random.Generator) -> 
     """``n`` epsilon-lexicase selections over the per-case scores (:func:`case_scores`).
 
     Individuals that failed never win unless all did. Several left after the last case: a
-    random one of them. (Taking the simplest there instead starves the population: measured
-    on the two-case ant of tests/ge/test_engine.py, runs stalled on their first local best.)
+    random one of them. (Taking the simplest there instead starved the population: on a
+    two-case Santa Fe ant, runs stalled on their first local best.)
     """
     valid = [i for i, f in enumerate(fitnesses) if not f.failed]
     if not valid:
