@@ -1,5 +1,6 @@
 """The experiment table's columns count what they say."""
 
+import bt
 from ge.experiments import one_run, table
 
 RUN = {"scenario": "s1", "seed": 1, "best_fitness": 4.0, "best_success": True, "first_success": 3,
@@ -33,7 +34,8 @@ def test_a_reused_run_gives_the_record_of_the_run_that_made_it(tmp_path, monkeyp
     quick = ("run.population=12", "run.generations=1", "evaluation.validation_episodes=2")
     args = ("ge/configs/quickstart.toml", quick, 3, None, str(tmp_path / "seed3"), (1000,))
     first = one_run(*args)
-    assert first["trimmed"] is not None and first["flown_complexity"] >= 1
+    assert first["trimmed"] is not None
+    assert first["flown_complexity"] == bt.complexity(bt.parse(first["trimmed"]))  # users' tree
     assert first["unseen_success"] in (0.0, 1.0)
 
     def no_evolution(*_, **__):
