@@ -105,17 +105,20 @@ def load_experiment(name_or_path: str | Path) -> Experiment:
 
 
 def run_dirs(exp: Experiment, reuse: bool, workers: int | None) -> list[Path]:
-    """One GE run per seed (skipped when ``reuse`` and the run's summary exists)."""
+    """One GE run per seed; with ``reuse``, a finished run is read instead (its final pick made
+    again if the ge config now picks differently, ``ge.run.reuse_run``)."""
     from ge.config import load_config
-    from ge.run import run_evolution
+    from ge.run import reuse_run, run_evolution
 
     cfg = load_config(exp.ge_config)
     dirs = []
     for seed in exp.ge_seeds:
         out = Path(exp.out) / exp.name / f"ge-seed{seed}"
-        if not (reuse and (out / "summary.json").is_file()):
-            run_evolution(cfg.with_overrides(seed=seed, out=str(out), workers=workers),
-                          progress=True)
+        run_cfg = cfg.with_overrides(seed=seed, out=str(out), workers=workers)
+        if reuse and (out / "summary.json").is_file():
+            reuse_run(run_cfg, progress=True)
+        else:
+            run_evolution(run_cfg, progress=True)
         dirs.append(out)
     return dirs
 

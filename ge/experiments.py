@@ -30,7 +30,7 @@ from typing import Any
 
 from ge.config import RolloutSection, load_config
 from ge.errors import GEError
-from ge.run import run_evolution
+from ge.run import reuse_run, run_evolution
 
 
 def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str | None,
@@ -45,7 +45,7 @@ def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str 
         cfg = replace(cfg, fitness=replace(cfg.fitness, scenarios=(scenario,)))
     folder = Path(out)
     if reuse and (folder / "summary.json").is_file():
-        summary = json.loads((folder / "summary.json").read_text())
+        summary = reuse_run(cfg)
         history = [json.loads(line) for line in
                    (folder / "generations.jsonl").read_text().splitlines() if line]
     else:

@@ -23,10 +23,20 @@ from ge.checkpoint import (
     Checkpoint,
     Checkpointer,
     CheckpointError,
+    checkpoint_folder,
+    encode,
     latest_checkpoint,
+    save_checkpoint,
     write_atomically,
 )
-from ge.config import RolloutSection, RunConfig, SantaFeSection, load_config
+from ge.config import (
+    EvaluationSection,
+    RolloutSection,
+    RunConfig,
+    RunSection,
+    SantaFeSection,
+    load_config,
+)
 from ge.engine import Evolution, Individual, RunState
 from ge.evaluation import Executor
 from ge.executors import build_executor
@@ -222,6 +232,47 @@ def describe_run(out: str | Path, trim: bool = True) -> dict[str, Any]:
         fitness.close()
     _write_summary(out, summary)
     return summary
+
+
+_PICK_KEYS = ("validation_episodes", "validation_seed", "validation_top", "validation_rule",
+              "validation_flight_model")  # [evaluation] keys that only change the final pick
+_PLUMBING = ("out", "workers", "progress", "executor", "ray_address", "checkpoint_every")
+
+
+def _evolution_part(cfg: RunConfig) -> RunConfig:
+    """``cfg`` without what leaves the evolution unchanged: where it runs and writes, and how
+    its final pick is made."""
+    run = dataclasses.replace(cfg.run, **{k: getattr(RunSection, k) for k in _PLUMBING})
+    evaluation = dataclasses.replace(
+        cfg.evaluation, **{k: getattr(EvaluationSection, k) for k in _PICK_KEYS})
+    return dataclasses.replace(cfg, path="", run=run, evaluation=evaluation)
+
+
+def _pick_part(cfg: RunConfig) -> tuple[Any, ...]:
+    return tuple(getattr(cfg.evaluation, k) for k in _PICK_KEYS)
+
+
+def reuse_run(cfg: RunConfig, progress: bool = False) -> dict[str, Any]:
+    """The summary of the finished run in ``cfg.run.out``. When ``cfg`` picks differently (its
+    ``[evaluation]`` validation keys differ from the run's newest checkpoint's), the pick, trim
+    and summary are made again from that checkpoint (rewritten with ``cfg``); the evolution is
+    reused. Raises ValueError when ``cfg`` would evolve a different run, or the run is
+    unfinished."""
+    out = Path(cfg.run.out)
+    checkpoint = latest_checkpoint(out)
+    own = checkpoint.config
+    if _evolution_part(own) != _evolution_part(cfg):
+        raise ValueError(f"{out}: the run was evolved from another config ({own.path}); "
+                         "evolve it again instead of reusing it")
+    if checkpoint.state.generation < own.run.generations:
+        raise ValueError(f"{out}: the run stopped at generation {checkpoint.state.generation} "
+                         f"of {own.run.generations}; resume it first")
+    if _pick_part(own) == _pick_part(cfg):
+        return json.loads((out / "summary.json").read_text())
+    result = run_evolution(cfg, progress=progress, resume=checkpoint)
+    # the newest checkpoint now carries the new pick, so reusing again reads the summary
+    save_checkpoint(checkpoint_folder(out), encode(cfg, result.state), result.state.generation)
+    return result.summary
 
 
 def _best_text(summary: dict[str, Any]) -> str:

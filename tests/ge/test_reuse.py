@@ -1,0 +1,78 @@
+"""Reusing a finished run: the evolution is kept, the final pick follows the current config."""
+
+import json
+
+import pytest
+
+import ge.run
+from ge.checkpoint import latest_checkpoint
+from ge.config import load_config
+from ge.run import reuse_run, run_evolution
+
+QUICK = ("run.population=12", "run.generations=2", "run.workers=1", "run.progress=false",
+         "evaluation.validation_episodes=2", "evaluation.validation_top=4")
+
+
+def config(out, *more):
+    return load_config("ge/configs/quickstart.toml", QUICK + more).with_overrides(out=str(out))
+
+
+def no_evolution(*_, **__):
+    raise AssertionError("the run must not be evolved or picked again")
+
+
+def copy_run(run, out):
+    for path in run.rglob("*"):
+        if path.is_file():
+            target = out / path.relative_to(run)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_bytes(path.read_bytes())
+    return out
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    run_evolution(config(out))
+    return out
+
+
+def test_the_same_config_reads_the_summary(finished, monkeypatch):
+    monkeypatch.setattr(ge.run, "run_evolution", no_evolution)
+    assert reuse_run(config(finished)) == json.loads((finished / "summary.json").read_text())
+
+
+def test_a_new_pick_keeps_the_evolution_and_matches_a_run_made_with_it(tmp_path, finished):
+    out = copy_run(finished, tmp_path / "copy")
+    before = json.loads((out / "summary.json").read_text())
+    picked_again = reuse_run(config(out, "evaluation.validation_episodes=5"))
+    assert picked_again["selected_on"] == "validation seeds 900-904"
+    assert picked_again["wall_time"] == before["wall_time"]  # the generations' own: not evolved
+
+    fresh = run_evolution(config(tmp_path / "fresh", "evaluation.validation_episodes=5"))
+    timing = {"wall_time"}  # measured, so never the same twice
+    assert ({k: v for k, v in picked_again.items() if k not in timing}
+            == {k: v for k, v in fresh.summary.items() if k not in timing})  # same seed, same pick
+    assert latest_checkpoint(out).config.evaluation.validation_episodes == 5
+
+
+def test_reusing_again_after_a_new_pick_reads_it(tmp_path, finished, monkeypatch):
+    out = copy_run(finished, tmp_path / "copy")
+    cfg = config(out, "evaluation.validation_rule=\"one_se\"")
+    reuse_run(cfg)
+    monkeypatch.setattr(ge.run, "run_evolution", no_evolution)
+    assert reuse_run(cfg) == json.loads((out / "summary.json").read_text())
+
+
+def test_another_evolution_is_refused(finished):
+    with pytest.raises(ValueError, match="evolved from another config"):
+        reuse_run(config(finished, "variation.mutation_prob=0.1"))
+
+
+def test_an_unfinished_run_is_refused(tmp_path, finished):
+    out = tmp_path / "unfinished"
+    (out / "checkpoints").mkdir(parents=True)
+    first = sorted((finished / "checkpoints").glob("gen-*.ckpt"))[0]
+    (out / "checkpoints" / first.name).write_bytes(first.read_bytes())
+    with pytest.raises(ValueError, match="stopped at generation 1 of 2"):
+        reuse_run(config(out))
