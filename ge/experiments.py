@@ -11,7 +11,8 @@ best of generation 0, so it was not in generation 0), *success found after gen 0
 0 had no successful tree at all), the generation of the first success, and, for recon, the
 success rate on unseen seeds of the tree users get (trimmed, else pruned, else as evolved) and
 its nodes. ``--set section.key=value`` overrides the config; ``--reuse`` reads the runs already
-finished in ``OUT`` (a variant family ``scenario1~*`` has the folder ``scenario1~all``). The
+finished in ``OUT``, picking a run's tree again when the config's validation changed
+(``ge.run.reuse_run``). A variant family ``scenario1~*`` has the folder ``scenario1~all``. The
 table goes to stdout and to ``OUT/table.md``, the per-run records to ``OUT/runs.json``.
 """
 
@@ -130,7 +131,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--set", dest="assignments", action="append", default=[],
                         metavar="SECTION.KEY=VALUE")
     parser.add_argument("--reuse", action="store_true",
-                        help="read runs already finished in OUT instead of running them again")
+                        help="read runs already finished in OUT instead of evolving them again")
     args = parser.parse_args(argv)
     scenarios = (args.scenarios or ["scenario1", "scenario2", "scenario3"]
                  if args.kind == "recon" else [None])
