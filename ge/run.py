@@ -240,12 +240,15 @@ _PLUMBING = ("out", "workers", "progress", "executor", "ray_address", "checkpoin
 
 
 def _evolution_part(cfg: RunConfig) -> RunConfig:
-    """``cfg`` without what leaves the evolution unchanged: where it runs and writes, and how
-    its final pick is made."""
+    """``cfg`` without what leaves the evolution unchanged: where it runs and writes, how its
+    final pick is made, and where its grammar file lies (its text counts)."""
+    grammar = Path(cfg.grammar.file)
+    text = grammar.read_text() if grammar.is_file() else cfg.grammar.file
     run = dataclasses.replace(cfg.run, **{k: getattr(RunSection, k) for k in _PLUMBING})
     evaluation = dataclasses.replace(
         cfg.evaluation, **{k: getattr(EvaluationSection, k) for k in _PICK_KEYS})
-    return dataclasses.replace(cfg, path="", run=run, evaluation=evaluation)
+    return dataclasses.replace(cfg, path="", run=run, evaluation=evaluation,
+                               grammar=dataclasses.replace(cfg.grammar, file=text))
 
 
 def _pick_part(cfg: RunConfig) -> tuple[Any, ...]:

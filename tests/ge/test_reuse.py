@@ -76,3 +76,14 @@ def test_an_unfinished_run_is_refused(tmp_path, finished):
     (out / "checkpoints" / first.name).write_bytes(first.read_bytes())
     with pytest.raises(ValueError, match="stopped at generation 1 of 2"):
         reuse_run(config(out))
+
+
+def test_the_grammar_counts_by_its_text_not_its_place(tmp_path, finished, monkeypatch):
+    recon = load_config("ge/configs/quickstart.toml").grammar.file
+    moved = tmp_path / "recon.bnf"
+    moved.write_text(open(recon).read())
+    monkeypatch.setattr(ge.run, "run_evolution", no_evolution)
+    assert reuse_run(config(finished, f'grammar.file="{moved}"'))["seed"] == 1
+    moved.write_text(open(recon).read() + "\n<unused> ::= sensor_wide\n")
+    with pytest.raises(ValueError, match="evolved from another config"):
+        reuse_run(config(finished, f'grammar.file="{moved}"'))
