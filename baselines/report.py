@@ -23,7 +23,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import math
 import os
 import statistics
 import tomllib
@@ -176,12 +175,11 @@ def tree_picture(text: str, path: Path) -> str:
 def pick_run(summaries: Sequence[dict[str, Any]]) -> int:
     """Index of the run whose tree the verdict speaks for: best fitness where the run chose its
     tree (validation variants when configured), then fewer nodes."""
-    def rank(s: dict[str, Any]) -> tuple[float, int]:
-        fitness = s["best_fitness"]  # None when the run found no finite fitness
-        return (-math.inf if fitness is None else fitness,
-                -s.get("best_extra", {}).get("complexity", 0))
+    from ge.fitness import Fitness
+    from ge.pick_study import best_run
 
-    return max(range(len(summaries)), key=lambda i: rank(summaries[i]))
+    return best_run([None if s["best_fitness"] is None  # no finite fitness found
+                     else Fitness(s["best_fitness"], s.get("best_extra", {})) for s in summaries])
 
 
 def verdict(rows: Sequence[dict[str, Any]], evolved: str, baselines: Sequence[str]

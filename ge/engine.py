@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -309,25 +309,28 @@ class Evolution:
         fits, _ = evaluator.evaluate(list(candidates), seeds, {})
         checked = [Individual(ind.genome, ind.phenotype, ind.used_codons, fit)
                    for ind, fit in zip(candidates.values(), fits, strict=True)]
-        order = rank_order([i.fitness for i in checked], tie_break)
+        order = final_order([i.fitness for i in checked], e.validation_rule, tie_break)
         checked = [checked[i] for i in order]
-        if e.validation_rule == "one_se":
-            checked = _simplest_within_one_se(checked, tie_break)
         state.best = checked[0]
         return checked
 
 
-def _simplest_within_one_se(ranked: list[Individual], tie_break: tuple[str, ...]
-                            ) -> list[Individual]:
-    """Breiman's one-standard-error rule: the simplest candidate (by the tie-breaks) whose
-    value lies within one standard error of the best's moves to the front. The standard error
-    comes from the best's per-episode scores (``extra["episodes"][k]["score"]``); none: 0."""
-    best = ranked[0].fitness
-    scores = case_scores(best)
-    se = statistics.stdev(scores) / math.sqrt(len(scores)) if len(scores) > 1 else 0.0
-    near = [i for i in ranked if i.fitness.value >= best.value - se]
-    pick = min(near, key=lambda i: tuple(i.fitness.get(name) for name in tie_break))
-    return [pick, *(i for i in ranked if i is not pick)]
+def final_order(fitnesses: Sequence[Fitness], rule: str, tie_break: Sequence[str]
+                ) -> list[int]:
+    """Indices of validated candidates, the pick first: ranked by value, then the tie-breaks.
+    ``rule = "one_se"`` (Breiman's one-standard-error rule) moves the simplest candidate (by the
+    tie-breaks) whose value lies within one standard error of the best's to the front; the
+    standard error comes from the best's per-episode scores (:func:`~ge.fitness.case_scores`;
+    none: 0)."""
+    order = [int(i) for i in rank_order(fitnesses, tie_break)]
+    if rule == "one_se" and order:
+        best = fitnesses[order[0]]
+        scores = case_scores(best)
+        se = statistics.stdev(scores) / math.sqrt(len(scores)) if len(scores) > 1 else 0.0
+        near = [i for i in order if fitnesses[i].value >= best.value - se]
+        pick = min(near, key=lambda i: tuple(fitnesses[i].get(name) for name in tie_break))
+        order = [pick, *(i for i in order if i != pick)]
+    return order
 
 
 def _better(a: Fitness, b: Fitness, tie_break: tuple[str, ...]) -> bool:
