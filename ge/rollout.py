@@ -26,18 +26,21 @@ step that needs the env, so it lives here, not in bt.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import statistics
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
 import gymnasium
 
 import bt
 from ge.config import FAMILY, RolloutSection
+from ge.evaluation import Executor
 from ge.fitness import Fitness
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
+CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
 
 
 class Policy(Protocol):
@@ -152,17 +155,28 @@ class RolloutFitness:
     def __call__(self, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
         """Fitness of one phenotype on every (scenario, seed); raises on a bad tree."""
         tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
-        episodes = [self.episode(tree, s, seed) for s, seed in self.cases(seeds)]
-        return Fitness(statistics.fmean(e["score"] for e in episodes), {
-            "success_rate": statistics.fmean(e["outcome"] == "success" for e in episodes),
-            "complexity": bt.complexity(tree),
-            "depth": bt.depth(tree),
-            "episodes": episodes,
-        })
+        return _fitness(tree, [self.episode(tree, s, seed) for s, seed in self.cases(seeds)])
 
-    def describe(self, phenotype: str, seeds: tuple[int, ...]) -> dict[str, Any]:
+    def spread(self, executor: Executor, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
+        """``self(phenotype, seeds)``, its episodes played by ``executor`` (holding this
+        fitness) in tasks of ``CHUNK`` seeds: one long evaluation on every worker at once."""
+        if len(seeds) <= CHUNK:
+            return self(phenotype, seeds)
+        parts = executor.map([(phenotype, seeds[i:i + CHUNK])
+                              for i in range(0, len(seeds), CHUNK)])
+        for part in parts:
+            if part.failed:  # as the call in this process would have raised
+                raise RuntimeError(f"{phenotype}: {part.extra.get('error')}")
+        played = {(e["scenario"], e["seed"]): e for p in parts for e in p.extra["episodes"]}
+        tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
+        return _fitness(tree, [played[case] for case in self.cases(seeds)])
+
+    def describe(self, phenotype: str, seeds: tuple[int, ...],
+                 executor: Executor | None = None) -> dict[str, Any]:
         """The tree as evolved, simplified, pruned (by traces of its episodes) and, with
-        ``trim``, trimmed on the same episodes, with metrics."""
+        ``trim``, trimmed on the same episodes, with metrics. With ``executor`` (holding this
+        fitness) the trim's evaluations are spread over its workers (:meth:`spread`)."""
+        score = self if executor is None else functools.partial(self.spread, executor)
         tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
         simple = bt.simplify(tree, self.vocabulary)
         trace = bt.Trace(simple, record=False)  # one trace over all the episodes
@@ -170,12 +184,12 @@ class RolloutFitness:
             self.episode(simple, scenario, seed, trace)
         # pruning can leave single-child composites behind: simplify once more
         pruned = bt.simplify(bt.prune(simple, trace), self.vocabulary)
-        check = self(bt.to_text(pruned), seeds)
+        check = score(bt.to_text(pruned), seeds)
         stages = {"evolved": tree, "simplified": simple, "pruned": pruned}
         out = {"simplified": bt.to_text(simple), "pruned": bt.to_text(pruned),
                "pruned_fitness": _fitness_note(check)}
         if self.trim:
-            trimmed, fit, tried = self.trimmed(pruned, seeds, check)
+            trimmed, fit, tried = self.trimmed(pruned, seeds, check, score)
             stages["trimmed"] = trimmed
             out |= {"trimmed": bt.to_text(trimmed), "trimmed_fitness": _fitness_note(fit),
                     "trim_evaluations": tried}
@@ -183,11 +197,14 @@ class RolloutFitness:
             f"{k} {bt.complexity(t)}/{bt.depth(t)}" for k, t in stages.items())
         return out
 
-    def trimmed(self, tree: bt.Node, seeds: tuple[int, ...],
-                floor: Fitness) -> tuple[bt.Node, Fitness, int]:
+    def trimmed(self, tree: bt.Node, seeds: tuple[int, ...], floor: Fitness,
+                score: Callable[[str, tuple[int, ...]], Fitness] | None = None
+                ) -> tuple[bt.Node, Fitness, int]:
         """Greedy trim of ``tree``: the smallest reduction that does no worse than ``floor`` on
         any of its episodes (score at least as high, no success lost) replaces it, until none
-        does. Returns the tree, its fitness and the number of trees scored."""
+        does. ``score`` (default: this fitness) evaluates a tree's text. Returns the tree, its
+        fitness and the number of trees scored."""
+        score = score or self
         seen: set[bt.Node] = {tree}
         best = floor
         while True:
@@ -196,7 +213,7 @@ class RolloutFitness:
                 if smaller in seen:
                     continue
                 seen.add(smaller)
-                fit = self(bt.to_text(smaller), seeds)
+                fit = score(bt.to_text(smaller), seeds)
                 if _no_worse(fit, floor):
                     tree, best = smaller, fit
                     break
@@ -208,6 +225,15 @@ class RolloutFitness:
         for env in self._envs.values():
             env.close()
         self._envs.clear()
+
+
+def _fitness(tree: bt.Node, episodes: list[dict[str, Any]]) -> Fitness:
+    return Fitness(statistics.fmean(e["score"] for e in episodes), {
+        "success_rate": statistics.fmean(e["outcome"] == "success" for e in episodes),
+        "complexity": bt.complexity(tree),
+        "depth": bt.depth(tree),
+        "episodes": episodes,
+    })
 
 
 def _no_worse(fit: Fitness, floor: Fitness) -> bool:

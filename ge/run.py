@@ -145,6 +145,7 @@ def run_evolution(
                 validated = evolution.validate(validator)
             finally:
                 validator.close()
+        summary = _summary(cfg, state, fitness, validated, executor)
     except KeyboardInterrupt:
         checkpoints.flush()
         raise
@@ -155,7 +156,6 @@ def run_evolution(
         if refiner is not None:
             refiner.close()
     best = state.best
-    summary = _summary(cfg, state, fitness, validated)
     _write_summary(out, summary)
     plot = plot_history(state.history, out / "progress.png",
                         title=f"{Path(cfg.path).stem}, seed {cfg.run.seed}")
@@ -171,7 +171,7 @@ def _short(x: float | None) -> str:
 
 
 def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction,
-             validated: list[Individual]) -> dict[str, Any]:
+             validated: list[Individual], executor: Executor) -> dict[str, Any]:
     best = state.best
     seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(state.generation)
     history = state.history
@@ -199,7 +199,7 @@ def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction,
              "complexity": i.fitness.extra.get("complexity")} for i in validated]
     describe = getattr(fitness, "describe", None)
     if describe is not None and best.phenotype is not None:
-        summary["tree"] = describe(best.phenotype, seeds)
+        summary["tree"] = describe(best.phenotype, seeds, executor)
     return summary
 
 
@@ -226,9 +226,11 @@ def describe_run(out: str | Path, trim: bool = True) -> dict[str, Any]:
     fitness = build_fitness(dataclasses.replace(
         cfg, fitness=dataclasses.replace(cfg.fitness, trim=trim)))
     seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(summary["generations"])
+    executor = build_executor(cfg, fitness)
     try:
-        summary["tree"] = fitness.describe(summary["best_phenotype"], seeds)
+        summary["tree"] = fitness.describe(summary["best_phenotype"], seeds, executor)
     finally:
+        executor.close()
         fitness.close()
     _write_summary(out, summary)
     return summary

@@ -5,6 +5,7 @@ import pickle
 import pytest
 
 import bt
+import ge.rollout
 from ge.config import parse_config
 from ge.engine import Evolution
 from ge.evaluation import SerialExecutor, evaluate_safely
@@ -69,6 +70,19 @@ def test_describe_simplifies_prunes_and_trims_without_losing_score(fitness):
         assert "trimmed" not in untrimmed.describe(padded, (100,))
     finally:
         untrimmed.close()
+
+
+def test_describe_spread_over_workers_gives_what_one_process_does(monkeypatch):
+    monkeypatch.setattr(ge.rollout, "CHUNK", 1)  # a task per seed, each playing two scenarios
+    family = RolloutFitness(scenarios=("scenario1", "scenario1~*"))
+    padded = GOOD.replace("search_area)", "inverter(inverter(search_area)), climb)")
+    seeds = (900, 901, 902)
+    try:
+        with PoolExecutor(family, 2) as pool:
+            assert family.spread(pool, padded, seeds) == family(padded, seeds)
+            assert family.describe(padded, seeds, pool) == family.describe(padded, seeds)
+    finally:
+        family.close()
 
 
 class LeafScore(RolloutFitness):
