@@ -13,7 +13,9 @@ Episodes run in a process pool with one warm env per worker and (scenario, fligh
 Writes ``compare.md`` and ``compare.csv`` and prints the Markdown.
 
 Statistics: success rate with a 95 % Wilson interval; mean mission score +/- the half-width of
-a normal-approximation 95 % interval (1.96 s / sqrt(n)).
+a normal-approximation 95 % interval (1.96 s / sqrt(n)). The CSV also counts the episodes whose
+target lay inside a ground site's engagement ring (``n_guarded``, the mission record's
+``target_guarded_by``) and the successes among them (``n_guarded_success``).
 """
 
 from __future__ import annotations
@@ -133,6 +135,7 @@ def summarise(entry: Entry, scenario: str, flight_model: str,
     n = len(missions)
     outcomes = Counter(m["outcome"] for m in missions)
     scores = [m["score"] for m in missions]
+    guarded = [m for m in missions if m["target_guarded_by"]]
     lo, hi = wilson(outcomes["success"], n)
     sd = statistics.stdev(scores) if n > 1 else 0.0
     row = {
@@ -141,6 +144,8 @@ def summarise(entry: Entry, scenario: str, flight_model: str,
         "mean_score": statistics.fmean(scores), "score_ci": Z95 * sd / math.sqrt(n),
         **{f"n_{k}": outcomes[k] for k in OUTCOME_COLUMNS},
         "n_other": n - sum(outcomes[k] for k in OUTCOME_COLUMNS),
+        "n_guarded": len(guarded),
+        "n_guarded_success": sum(m["outcome"] == "success" for m in guarded),
     }
     for level in ("detected", "tracked", "engaged"):
         row[f"exposure_{level}_s"] = statistics.fmean(m["exposure_s"][level] for m in missions)

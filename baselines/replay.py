@@ -144,6 +144,8 @@ def summary_text(mission: dict[str, Any]) -> str:
     lines = [f"outcome {mission['outcome']}   score {mission['score']:.3f}   "
              f"time {mission['sim_time']:.0f} s",
              f"tiers reached: {tiers}"]
+    if mission["target_guarded_by"]:
+        lines.append(f"target inside the engagement ring of {mission['target_guarded_by']}")
     for name, agent in mission["agents"].items():
         exposure = ", ".join(f"{level} {seconds:.0f} s" for level, seconds
                              in agent["exposure_s"].items())

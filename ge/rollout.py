@@ -150,6 +150,7 @@ class RolloutFitness:
             "steps": steps,
             "return": ret,
             "tiers": dict(mission.get("tiers", {})),
+            "target_guarded_by": mission.get("target_guarded_by"),
         }
 
     def __call__(self, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
@@ -302,4 +303,5 @@ class TeamRolloutFitness(RolloutFitness):
         mission = next(iter(infos.values()))["mission"]
         return {"scenario": scenario, "seed": seed, "score": float(mission["score"]),
                 "outcome": mission["outcome"], "steps": steps, "return": ret,
-                "tiers": dict(mission["tiers"])}
+                "tiers": dict(mission["tiers"]),
+                "target_guarded_by": mission["target_guarded_by"]}

@@ -36,8 +36,9 @@ and the threats' jitter are drawn from the episode's seed when the scenario says
 ## Episode End
 Terminated on success (reported, then back within the home radius), shot down, crash, fuel
 out, or a flight-model fault; truncated at the scenario's time limit. ``info["mission"]`` at
-episode end holds outcome, score, tiers reached, exposure seconds per level, fuel used and
-distance flown. Every step's info has ``sim_time`` (s).
+episode end holds outcome, score, tiers reached, exposure seconds per level, fuel used,
+distance flown, and ``target_guarded_by``: the ground site whose engagement ring holds the
+target, or None. Every step's info has ``sim_time`` (s).
 
 ## Arguments
 ``gymnasium.make("Recon-v0", scenario="scenario1", flight_model="kinematic",

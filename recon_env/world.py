@@ -456,6 +456,7 @@ class World:
             "tiers": dict(zip(TIERS, (self.detected, self.classified, self.reported,
                                       any(b.returned for b in self.blues)), strict=True)),
             "sim_time": self.time,
+            "target_guarded_by": self.target_guard(),
             "agents": {b.name: self.agent_summary(b) for b in self.blues},
         }
         lead = record["agents"][self.blues[0].name]
@@ -463,6 +464,15 @@ class World:
             for key in ("exposure_s", "killed_by", "fuel_used_kg", "distance_flown_m"):
                 record[key] = lead[key]
         return record
+
+    def target_guard(self) -> str | None:
+        """The ground site whose engagement ring holds the target (the nearest if several), or
+        None: such a target cannot be classified without flying into or along that ring."""
+        te: cython.double = self.target[0]
+        tn: cython.double = self.target[1]
+        inside = [(_hypot(g.east - te, g.north - tn), g.name) for g in self.ground
+                  if _hypot(g.east - te, g.north - tn) <= g.spec.engagement_radius]
+        return min(inside)[1] if inside else None
 
     def agent_summary(self, b: Blue) -> dict:
         return {

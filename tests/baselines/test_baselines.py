@@ -84,6 +84,16 @@ def test_compare_same_seeds_serial_and_pool():
                                          "timeout", "other")) == r["episodes"]
 
 
+def test_rows_count_episodes_with_a_guarded_target():
+    # Variant 100 of scenario1 adds a SAM site; on seed 100 the target lies in its engagement
+    # ring (the baseline runs dry there), on seeds 101-103 it does not.
+    rows = compare([Entry("baseline", load_tree("baseline"))],
+                   [("v", recon_env.load_scenario("scenario1~100"), None)], [100, 101, 102, 103],
+                   ["kinematic"])
+    assert (rows[0]["n_guarded"], rows[0]["n_guarded_success"]) == (1, 0)
+    assert rows[0]["n_success"] == 3
+
+
 def test_held_out_variants_can_play_their_own_seeds():
     entries = [Entry("baseline", load_tree("baseline"))]
     rows = compare(entries, scenario_list(["scenario1"], heldout=3, heldout_seeds=[0]), [0, 1],

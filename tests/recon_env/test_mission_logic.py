@@ -153,6 +153,18 @@ def test_each_ground_threat_level_is_entered_and_scored(make_scenario, make_worl
     assert w.blues[0].exposure_s[2] == pytest.approx(10.0)
 
 
+def test_mission_record_names_the_site_guarding_the_target(make_scenario, make_world):
+    # The target 28 km E, 62 km N; one site 5 km from it (inside its 6 km engagement ring), one
+    # 3 km from it (nearer), one 8 km away (outside); the nearest guard is named.
+    sites = [dict(GROUND[0], name=name, east_m=28000.0 + de, north_m=62000.0)
+             for name, de in (("far", 8000.0), ("guard", 5000.0), ("near", -3000.0))]
+    w = make_world(make_scenario(ground_threats=sites, search_area=TARGET))
+    assert w.summary()["target_guarded_by"] == "near"
+    w = make_world(make_scenario(ground_threats=sites[:1], search_area=TARGET))
+    assert w.summary()["target_guarded_by"] is None
+    assert make_world(make_scenario(search_area=TARGET)).summary()["target_guarded_by"] is None
+
+
 def test_higher_threat_level_costs_more(make_scenario, make_world):
     costs = []
     for north in (5000.0 + 7000.0, 30000.0 - 9000.0, 30000.0 - 3000.0):  # levels 1, 2, 3

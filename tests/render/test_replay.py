@@ -5,7 +5,9 @@ from __future__ import annotations
 import pytest
 from PIL import Image
 
-from baselines.replay import GifFrames, main, replay
+from baselines.compare import load_entry, play
+from baselines.replay import GifFrames, main, replay, summary_text
+from recon_env import load_scenario
 
 
 @pytest.mark.parametrize("flight_model", ["kinematic", "jsbsim"])
@@ -72,3 +74,10 @@ def test_replay_draws_the_tree_by_tick_counts(tmp_path, tree_file, monkeypatch):
     result = replay(str(tree_file), "scenario3", 0, tmp_path / "without", gif_frames=4)
     assert result.tree_png is None and "'dot' program is not on PATH" in result.note
     assert result.tree_dot.is_file()
+
+
+def test_summary_names_the_site_guarding_the_target():
+    mission = play(load_entry("baseline"), load_scenario("scenario1~100"), "kinematic", 100)
+    assert "target inside the engagement ring of sam-extra" in summary_text(mission)
+    mission = play(load_entry("baseline"), load_scenario("scenario1~100"), "kinematic", 101)
+    assert "engagement ring" not in summary_text(mission)
