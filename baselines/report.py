@@ -25,6 +25,7 @@ import dataclasses
 import json
 import os
 import statistics
+import sys
 import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -168,7 +169,10 @@ def tree_picture(text: str, path: Path) -> str:
     try:
         bt.write_picture(bt.to_dot(tree, vocab), path)
         return f"![{path.stem}]({path.name})\n"
-    except bt.GraphvizError:
+    except bt.GraphvizError as error:
+        print(f"note: {path.name} drawn as text in the report ({error}); install Graphviz "
+              "(e.g. 'apt-get install graphviz') for the committed reports' pictures",
+              file=sys.stderr)
         return "```\n" + bt.render_ascii(tree, vocab) + "```\n"
 
 

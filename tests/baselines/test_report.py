@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import pytest
 
+import bt
+from baselines import load_tree
 from baselines.report import (
     ExperimentError,
     load_experiment,
     main,
     pick_run,
     training_scenario,
+    tree_picture,
     verdict,
 )
 
@@ -114,3 +117,13 @@ def test_the_verdict_speaks_for_the_run_picked_on_validation_not_the_best_row():
     (line,) = verdict(rows, "run-c (evolved)", ["baseline"])
     assert "run-c (evolved), 13 nodes) loses to the best baseline (baseline" in line
     assert "0.80 vs 0.90" in line
+
+
+def test_tree_drawn_as_text_without_graphviz_and_said(tmp_path, monkeypatch, capsys):
+    def no_dot(dot_text, path):
+        raise bt.GraphvizError("Graphviz's 'dot' program is not on PATH")
+
+    monkeypatch.setattr(bt, "write_picture", no_dot)
+    markdown = tree_picture(load_tree("baseline"), tmp_path / "x_baseline.png")
+    assert markdown.startswith("```\n") and "reactive_fallback" in markdown
+    assert "x_baseline.png drawn as text" in capsys.readouterr().err
