@@ -470,9 +470,12 @@ class World:
         None: such a target cannot be classified without flying into or along that ring."""
         te: cython.double = self.target[0]
         tn: cython.double = self.target[1]
-        inside = [(_hypot(g.east - te, g.north - tn), g.name) for g in self.ground
-                  if _hypot(g.east - te, g.north - tn) <= g.spec.engagement_radius]
-        return min(inside)[1] if inside else None
+        guard, nearest = None, math.inf
+        for g in self.ground:
+            d: cython.double = _hypot(g.east - te, g.north - tn)
+            if d <= g.spec.engagement_radius and d < nearest:
+                guard, nearest = g.name, d
+        return guard
 
     def agent_summary(self, b: Blue) -> dict:
         return {
