@@ -45,6 +45,18 @@ def test_reset_on_tick_placement_matters():
     assert wins["variant_a_no_reset"] == 0 and wins["variant_c_priority_reset"] >= 2
 
 
+def test_classify_first_classifies_a_guarded_target():
+    """Variant 100 of scenario1 puts the target inside a SAM site's engagement ring: the chosen
+    baseline breaks away from the trackers until its fuel is gone, classify_first orbits the
+    target first and brings the report home."""
+    sc = recon_env.load_scenario("scenario1~100")
+    base, first = (play(load_tree(name), sc, "kinematic", 100)
+                   for name in ("baseline", "classify_first"))
+    assert base["target_guarded_by"] == first["target_guarded_by"] == "sam-extra"
+    assert (base["outcome"], base["tiers"]["classified"]) == ("fuel_out", False)
+    assert first["outcome"] == "success"
+
+
 def test_wilson_interval():
     lo, hi = wilson(5, 10)
     assert lo == pytest.approx(0.2366, abs=1e-3) and hi == pytest.approx(0.7634, abs=1e-3)
