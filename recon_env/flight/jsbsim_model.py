@@ -146,7 +146,9 @@ class JSBSimFlightModel:
 
     One FGFDMExec per instance, loaded once; every :meth:`reset` writes the
     initial conditions and calls ``reset_to_initial_conditions``, so an episode
-    gives the same bits whether it is the instance's first or its hundredth.
+    gives the same bits whether it is the instance's first or its hundredth,
+    except after slow flight: the F-16's flap states survive the reset (a known
+    bug, an xfail test in tests/jsbsim/test_model.py and docs/jsbsim.md).
     """
 
     def __init__(self, physics_hz: float = 60.0, aircraft: str = "f16") -> None:
