@@ -146,9 +146,9 @@ class JSBSimFlightModel:
 
     One FGFDMExec per instance, loaded once; every :meth:`reset` writes the
     initial conditions and calls ``reset_to_initial_conditions``, so an episode
-    gives the same bits whether it is the instance's first or its hundredth,
-    except after slow flight: the F-16's flap states survive the reset (a known
-    bug, an xfail test in tests/jsbsim/test_model.py and docs/jsbsim.md).
+    gives the same bits whether it is the instance's first or its hundredth
+    (the ``fcs/`` properties of the freshly loaded model are written back too:
+    the F-16's flap states would otherwise survive the reset, docs/jsbsim.md).
     """
 
     def __init__(self, physics_hz: float = 60.0, aircraft: str = "f16") -> None:
@@ -168,6 +168,10 @@ class JSBSimFlightModel:
             raise JSBSimSetupError(f"{aircraft_path / aircraft}: JSBSim failed to load the model")
         fdm.set_dt(1.0 / self.physics_hz)
         self._fdm = fdm
+        # The flight-control system as loaded: flap states and the like survive
+        # reset_to_initial_conditions, so every reset writes these values back.
+        self._fresh_fcs = {name: fdm[name] for name in (
+            line.split(" ")[0] for line in fdm.query_property_catalog("fcs/").split("\n") if line)}
         pm = fdm.get_property_manager()
         nodes = {prop: pm.get_node(prop) for prop in (*STATE_PROPERTIES, *SETPOINT_PROPERTIES)}
         missing = [prop for prop, node in nodes.items() if node is None]
@@ -199,6 +203,8 @@ class JSBSimFlightModel:
         self._ic_file.write_text(_ic_xml(lat, lon, start, conv), encoding="utf-8")
         if not fdm.load_ic(str(self._ic_file), False):
             raise JSBSimSetupError(f"{self._ic_file}: JSBSim rejected the initial conditions")
+        for prop, value in self._fresh_fcs.items():
+            fdm[prop] = value
         for prop, value in F16_CARRIED_PROPERTIES.items():
             fdm[prop] = value
         # Twice: the first IC run still sees accelerations left from the previous

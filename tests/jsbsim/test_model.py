@@ -34,10 +34,6 @@ def test_episode_after_other_episodes_equals_fresh_instance_bitwise():
     assert _episode(model, A, PLAN_A) == reference
 
 
-@pytest.mark.xfail(strict=True, reason="known bug (December 2026): the F-16's flap states "
-                   "(fcs/tef-control, fcs/lef-pos-deg) survive reset_to_initial_conditions, so an "
-                   "episode after slow flight differs from a fresh instance's; the fix changes "
-                   "JSBSim rows of the committed reports, which must be regenerated with it")
 def test_episode_after_slow_flight_equals_fresh_instance_bitwise():
     cruise = [Setpoint(0.3, 2000.0, 210.0)] * 5
     reference = _episode(JSBSimFlightModel(), A, cruise)
