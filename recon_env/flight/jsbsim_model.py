@@ -170,8 +170,9 @@ class JSBSimFlightModel:
         self._fdm = fdm
         # The flight-control system as loaded: flap states and the like survive
         # reset_to_initial_conditions, so every reset writes these values back.
-        self._fresh_fcs = {name: fdm[name] for name in (
-            line.split(" ")[0] for line in fdm.query_property_catalog("fcs/").split("\n") if line)}
+        catalog = fdm.query_property_catalog("fcs/").split("\n")
+        writable = [line.removesuffix(" (RW)") for line in catalog if line.endswith(" (RW)")]
+        self._fresh_fcs = {name: fdm[name] for name in writable}
         pm = fdm.get_property_manager()
         nodes = {prop: pm.get_node(prop) for prop in (*STATE_PROPERTIES, *SETPOINT_PROPERTIES)}
         missing = [prop for prop, node in nodes.items() if node is None]
