@@ -48,20 +48,14 @@ AUTOPILOT_SYSTEM = "recon_autopilot"
 SUPPORTED_AIRCRAFT = ("f16",)
 # F-16 tank capacities (lbs) in tank-index order: two internal, two external.
 F16_TANK_CAPACITY_LBS = (3486.0, 3486.0, 2991.0, 2991.0)
-# Properties that flight-control components read before they are recomputed in a
-# frame (actuators read their own last output; our autopilot reads its PID outputs and
-# the FCS's yaw-rate term). reset() writes them to these values first, so no episode's
-# last frame leaks into the next one's start. F-16 specific, like the tank layout.
+# Properties outside fcs/ that flight-control components read before they are
+# recomputed in a frame (the gear actuator reads its own last output; our autopilot reads
+# its PID outputs). reset() writes them to these values, after the fcs/ properties of the
+# freshly loaded model, so no episode's last frame leaks into the next one's start.
+# F-16 specific, like the tank layout.
 F16_CARRIED_PROPERTIES = {
-    "fcs/left-aileron-pos-norm": 0.0,
-    "fcs/elevator-pos-norm": 0.0,
-    "fcs/rudder-pos-norm": 0.0,
-    "fcs/speedbrake-pos-deg": 0.0,
-    "fcs/hook-pos-norm": 0.0,
-    "fcs/canopy-pos-norm": 0.0,
     "gear/gear-cmd-norm": 0.0,
     "gear/gear-pos-norm": 0.0,
-    "fcs/yaw-rate-norm": 0.0,
     "ap/pull-cmd": 0.0,
     "ap/throttle-cmd": 0.0,
 }
