@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import platform
 import statistics
 import time
@@ -254,7 +255,7 @@ def plot_curves(folders: Sequence[Path], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5.2), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     for folder in folders:
         meta = read_meta(folder)
         steps = [p["env_steps"] / 1e6 for p in meta["curve"]]
@@ -264,10 +265,12 @@ def plot_curves(folders: Sequence[Path], path: Path) -> Path:
     for ax, label in zip(axes, ("mission score", "success rate"), strict=True):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
     axes[0].set_title("PPO training: last 100 training episodes")
     axes[1].set_xlabel("env steps (millions)")
-    fig.tight_layout()
+    # one legend below both panels, where it hides no curve
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.025 * math.ceil(len(labels) / 2) + 0.02, 1, 1))
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
