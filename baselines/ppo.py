@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import platform
 import statistics
 import time
@@ -255,7 +254,7 @@ def plot_curves(folders: Sequence[Path], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, layout="constrained")
     for folder in folders:
         meta = read_meta(folder)
         steps = [p["env_steps"] / 1e6 for p in meta["curve"]]
@@ -269,8 +268,7 @@ def plot_curves(folders: Sequence[Path], path: Path) -> Path:
     axes[1].set_xlabel("env steps (millions)")
     # one legend below both panels, where it hides no curve
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0, 0.025 * math.ceil(len(labels) / 2) + 0.02, 1, 1))
+    fig.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=8, frameon=False)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
