@@ -32,6 +32,14 @@ def test_free_whitespace_comments_and_defaults():
     assert tree.children[0].children[1].pos == (4, 21)
 
 
+def test_comments_are_free_wherever_whitespace_is():
+    plain = bt.parse("sequence(a, repeat(n=2, b))")
+    commented = "# head\nsequence( # x\n a #, y)\n , repeat( n = # z\n 2, b) ) # tail"
+    assert bt.parse(commented) == bt.parse(commented + "\n") == plain
+    assert bt.parse("a#b") == bt.parse("a")  # '#' ends a name: the rest is comment
+    assert bt.parse("# c\n  b").pos == (2, 3)
+
+
 def test_params_print_only_when_needed():
     tree = bt.parse("parallel(success=1, failure=1, a, b)")
     assert bt.to_text(tree) == "parallel(success=1, a, b)"
@@ -64,6 +72,13 @@ def test_pretty_printer_indents_long_trees():
     ("inverter(a, b)", 1, 1, "exactly one child of inverter"),
     ("a b", 1, 3, "end of input after the root node"),
     ("a\n  $", 2, 3, "a name, number or one of ( ) , ="),
+    # comments run to the end of the line and keep the lines and columns after them right
+    ("# only a comment", 1, 17, "a node (leaf name or node kind)"),
+    ("# header\n# more\nsequence(a b)", 3, 12, "',' or ')' in sequence(...)"),
+    ("sequence(a, # $ ( , ) = 1 are comment text\n  b c)", 2, 5, "',' or ')' in sequence(...)"),
+    ("sequence(a)  # a comment\n$", 2, 1, "a name, number or one of ( ) , ="),
+    ("a #\r\nb", 2, 1, "end of input after the root node"),
+    ("repeat(n=# the count\n  x, a)", 2, 3, "an integer value for repeat n="),
 ])
 def test_syntax_errors_name_line_column_and_expectation(text, line, column, expected):
     with pytest.raises(bt.TreeSyntaxError) as info:
