@@ -27,15 +27,20 @@ The reward of a step is the increment of the mission score, so the undiscounted 
 the episode's mission score: tier weights for target detected, classified, reported, and
 returned home (= success), plus on success the fuel fraction left and the time fraction unused
 (weighted), minus a bounded exposure term ``w * (1 - exp(-E / scale))`` where E is the seconds
-spent at each threat level weighted by level. Weights come from the scenario's ``[score]``.
+spent at each threat level weighted by level. An aborted mission (below) earns the ``aborted``
+weight instead of the success terms, below the detection tier's. Weights come from the
+scenario's ``[score]``.
 
 ## Starting State
 The scenario's agent start (position, altitude, heading, speed, fuel). The target's position
 and the threats' jitter are drawn from the episode's seed when the scenario says so.
 
 ## Episode End
-Terminated on success (reported, then back within the home radius), shot down, crash, fuel
-out, or a flight-model fault; truncated at the scenario's time limit. ``info["mission"]`` at
+Terminated on success (reported, then back within the home radius), ``aborted`` (mission
+failed, aircraft safe: it has left the home radius, ``fuel_low`` has latched, and it is back
+within the home radius without the report), shot down, crash, fuel out, or a flight-model
+fault; truncated at the scenario's time limit. ``fuel_low`` latches: once the bingo estimate
+says turn home, it stays true for the rest of the episode. ``info["mission"]`` at
 episode end holds outcome, score, tiers reached, exposure seconds per level, fuel used,
 distance flown, and ``target_guarded_by``: the ground site whose engagement ring holds the
 target, or None. Every step's info has ``sim_time`` (s).
@@ -51,7 +56,8 @@ On a team scenario (``[[blue_agents]]``), Recon-v0 flies the lead ``[agent]`` al
 parallel env (``recon_env.parallel_env``) flies them all.
 
 ## Version History
-* v0: initial version.
+* v0: initial version; the ``aborted`` outcome and the latched ``fuel_low`` came later under
+  the same id (2026-12), so episodes flown before differ where fuel ran low.
 
 This module and the simulation core are compiled by ``setup.py`` when a C compiler is at hand
 (Cython, pure-Python mode; the kinematic step must run some 50 times faster than the JSBSim

@@ -119,6 +119,7 @@ class Score:
     classified: float = 1.0
     reported: float = 1.0
     returned: float = 1.0
+    aborted: float = 0.5
     fuel: float = 0.25
     time: float = 0.25
     exposure: float = 0.5
@@ -362,11 +363,15 @@ def parse_scenario(data: dict[str, Any], source: str = "<memory>") -> Scenario:
         raise sc._fail("exposure_level_weights", "expected 3 non-negative numbers "
                        "(detected, tracked, engaged)")
     score = Score(**{k: sc.number(k, getattr(Score, k), lo=0.0) for k in
-                     ("detected", "classified", "reported", "returned", "fuel", "time",
-                      "exposure")},
+                     ("detected", "classified", "reported", "returned", "aborted", "fuel",
+                      "time", "exposure")},
                   exposure_level_weights=tuple(float(x) for x in levels),
                   exposure_scale_s=sc.number("exposure_scale_s", 120.0, positive=True))
     sc.done()
+    if score.aborted > 0 and score.aborted >= score.detected:
+        raise sc._fail("aborted", f"expected below score.detected ({score.detected:g}), so that "
+                       f"turning home at once never pays more than finding the target; got "
+                       f"{score.aborted:g}")
     li = top.sub("limits", required=False)
     limits = Limits(time_limit_s=li.number("time_limit_s", 1800.0, positive=True),
                     min_altitude=li.number("min_altitude_m", 150.0, positive=True),

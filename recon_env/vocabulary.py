@@ -57,7 +57,8 @@ FLAGS: dict[str, str] = {
     "threat_engaged": "some threat engages the aircraft (level 3)",
     "airborne_threat_near": "an enemy aircraft is within 1.25 times its radar range",
     "near_threat_zone": "within 1.25 times a ground threat's tracking radius",
-    "fuel_low": "fuel is below the bingo estimate for the flight home",
+    "fuel_low": "fuel has fallen below the bingo estimate for the flight home (latched: stays "
+                "true once set)",
 }
 FLAG_INDEX = {name: i for i, name in enumerate(FLAGS)}
 MANOEUVRE_INDEX = {name: i for i, name in enumerate(MANOEUVRES)}

@@ -38,7 +38,8 @@ from recon_env.threats import EnemyAircraft, GroundSite, kills
 from recon_env.vocabulary import FLAG_INDEX
 
 TIERS = ("detected", "classified", "reported", "returned")
-OUTCOMES = ("success", "shot_down", "crashed", "fuel_out", "nan_state", "envelope", "timeout")
+OUTCOMES = ("success", "aborted", "shot_down", "crashed", "fuel_out", "nan_state", "envelope",
+            "timeout")
 Command = tuple[int, int, int, Setpoint | None]
 _hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
 _PI = math.pi
@@ -78,6 +79,9 @@ class Blue:
     outcome = cython.declare(object, visibility="public")
     killed_by = cython.declare(object, visibility="public")
     returned = cython.declare(cython.bint, visibility="public")
+    aborted = cython.declare(cython.bint, visibility="public")
+    fuel_low = cython.declare(cython.bint, visibility="public")
+    left_home = cython.declare(cython.bint, visibility="public")
     bonus = cython.declare(tuple, visibility="public")
     threat_level = cython.declare(cython.Py_ssize_t, visibility="public")
     levels = cython.declare(list, visibility="public")
@@ -104,7 +108,9 @@ class Blue:
         self.distance_flown = 0.0
         self.outcome = None  # or why it ended: returned, shot_down, crashed, ...
         self.killed_by = None  # or the name of the threat that shot it down
-        self.returned = False
+        self.returned = self.aborted = False
+        self.fuel_low = False  # latched: once the bingo estimate says turn home, it stays
+        self.left_home = False  # has been outside the home radius this episode
         self.bonus = (0.0, 0.0)
         self.threat_level = 0
         self.levels = [0] * self.n_threats
@@ -291,7 +297,8 @@ class World:
 
     @cython.cfunc
     def _threats(self, b: Blue) -> cython.void:
-        """Threat levels, exposure, kills and the return home of one aircraft."""
+        """Threat levels, exposure, kills and the return home of one aircraft: success after
+        the report, else an abort once it has left, turned home on bingo fuel and is back."""
         sc, dt = self.scenario, self.dt
         i: cython.Py_ssize_t
         self._sense(b)
@@ -311,11 +318,15 @@ class World:
         e: cython.double = s.east
         n: cython.double = s.north
         home_radius: cython.double = sc.home.radius
-        if self.reported and _hypot(home_e - e, home_n - n) <= home_radius:
+        if _hypot(home_e - e, home_n - n) > home_radius:
+            return
+        if self.reported:
             b.returned, b.outcome = True, "returned"
             w = sc.score
             b.bonus = (w.fuel * s.fuel_kg / b.spec.fuel_kg,
                        w.time * max(0.0, 1.0 - self.time / sc.limits.time_limit_s))
+        elif b.fuel_low and b.left_home:
+            b.aborted, b.outcome = True, "aborted"
 
     def _team_outcome(self, ended_now: list) -> str:
         if self.reported and any(b.returned for b in self.blues):
@@ -407,7 +418,11 @@ class World:
         flags[9] = level >= 3
         flags[10] = near_air
         flags[11] = near_zone
-        flags[12] = fuel < bingo
+        if d_home > home_radius:
+            b.left_home = True
+        if fuel < bingo:
+            b.fuel_low = True
+        flags[12] = b.fuel_low
 
     def _chase(self, t: EnemyAircraft) -> tuple[float, float] | None:
         """Position of the nearest active blue aircraft this enemy detects, if any."""
@@ -425,6 +440,7 @@ class World:
         w_classified: cython.double = w.classified
         w_reported: cython.double = w.reported
         w_returned: cython.double = w.returned
+        w_aborted: cython.double = w.aborted
         w_exposure: cython.double = w.exposure
         scale: cython.double = w.exposure_scale_s
         total: cython.double = w_detected * self.detected + w_classified * self.classified \
@@ -440,6 +456,7 @@ class World:
         l1, l2, l3 = w.exposure_level_weights
         for b in self.blues:
             total += w_returned * b.returned / n
+            total += w_aborted * b.aborted / n
             if b.returned:
                 total += b.bonus[0] / n
                 total += b.bonus[1] / n

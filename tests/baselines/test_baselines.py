@@ -12,6 +12,7 @@ import recon_env
 from baselines import list_trees, load_tree
 from baselines.compare import Entry, compare, load_entry, main, play, scenario_list, wilson
 from recon_env.variants import scenario_variant
+from recon_env.world import OUTCOMES
 
 SCENARIOS = recon_env.list_scenarios()
 
@@ -29,7 +30,7 @@ def test_each_tree_flies_every_scenario(name):
     outcomes = {}
     for sc in SCENARIOS:
         mission = play(load_tree(name), recon_env.load_scenario(sc), "kinematic", 0)
-        assert mission["outcome"] in ("success", "shot_down", "crashed", "fuel_out", "timeout")
+        assert mission["outcome"] in OUTCOMES
         outcomes[sc] = mission["outcome"]
     if name == "baseline":
         assert outcomes["scenario1"] == "success"

@@ -235,6 +235,67 @@ def test_fuel_low_flag_follows_bingo(make_scenario, make_world):
     assert make_world(far).blues[0].flags[FLAG_INDEX["fuel_low"]]
 
 
+RTB = MANOEUVRE_INDEX["return_to_base"]
+# 60 km north of home flying north: the bingo estimate is 0.494 kg per km + 200 kg, 334.6 kg here.
+OUT_NORTH = {"east_m": 0.0, "north_m": 60000.0, "heading_deg": 0.0}
+
+
+def fly_until_end(w, manoeuvre, limit=2000):
+    fuel_low = []
+    for _ in range(limit):
+        w.step([(manoeuvre, 0, 0, None)])
+        fuel_low.append(bool(w.blues[0].flags[FLAG_INDEX["fuel_low"]]))
+        if w.outcome is not None:
+            break
+    return fuel_low
+
+
+def test_fuel_low_latches_after_turning_home(make_scenario, make_world):
+    # 10 kg above bingo flying away: fuel_low comes on within some 12 s. Then turning home, the
+    # estimate falls faster (0.49 kg/s) than the fuel (0.38 kg/s): the flag must stay on.
+    w = make_world(make_scenario(agent={**OUT_NORTH, "fuel_kg": 345.0}))
+    assert not w.blues[0].flags[FLAG_INDEX["fuel_low"]]
+    outbound = []
+    while not outbound or not outbound[-1]:
+        outbound += fly_until_end(w, HOLD, limit=1)
+        assert len(outbound) < 30
+    homebound = fly_until_end(w, RTB)
+    assert all(homebound), f"fuel_low went off at step {homebound.index(False)} on the way home"
+
+
+def test_bingo_return_without_report_is_aborted(make_scenario, make_world):
+    w = make_world(make_scenario(agent={**OUT_NORTH, "fuel_kg": 330.0}))
+    assert w.blues[0].flags[FLAG_INDEX["fuel_low"]]
+    fly_until_end(w, RTB)
+    assert w.outcome == "aborted" and w.blues[0].aborted and not w.blues[0].returned
+    assert w.blues[0].state.fuel_kg > 150.0  # safe at base, not run dry
+    assert w.score == pytest.approx(w.scenario.score.aborted)  # no tier, no exposure
+    assert w.summary()["outcome"] == "aborted"
+
+
+def test_back_at_base_without_bingo_flies_on(make_scenario, make_world):
+    w = make_world(make_scenario(agent={**OUT_NORTH, "fuel_kg": 2000.0}))
+    for _ in range(400):
+        w.step([(RTB, 0, 0, None)])
+    assert w.blues[0].flags[FLAG_INDEX["at_base"]] and w.outcome is None
+
+
+def test_start_at_base_on_bingo_is_not_aborted(make_scenario, make_world):
+    w = make_world(make_scenario(agent={"fuel_kg": 150.0}))  # below the 200 kg reserve
+    assert w.blues[0].flags[FLAG_INDEX["fuel_low"]]
+    for _ in range(10):  # 2.2 km: still inside the 3 km home radius
+        w.step([(HOLD, 0, 0, None)])
+        assert w.outcome is None
+
+
+def test_aborted_score_weight_must_stay_below_detection(make_scenario):
+    from recon_env.scenario import ScenarioError
+
+    with pytest.raises(ScenarioError, match="score.aborted: expected below score.detected"):
+        make_scenario(score={"aborted": 1.0})
+    assert make_scenario(score={"aborted": 0.0, "detected": 0.0}).score.aborted == 0.0
+
+
 def test_timeout(make_scenario, make_world):
     w = make_world(make_scenario(limits={"time_limit_s": 30.0}))
     for _ in range(29):

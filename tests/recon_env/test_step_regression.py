@@ -113,12 +113,20 @@ EXPECTED = {
          37623.4531, 0, 1, 0, -1.7049377, 62011.5117, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1,
          3]),
     ('scenario3~1001', 'setpoints7', 0): (
-        896, ['fuel_out', None, False, False, False, False, 0.0, 896.0, 0.0, 0.0, 0.0, 650.0,
-         192354.15231814605],
-        [-18869.6602, 6145.23584, 9250.00684, -1.59691536, 203.779526, 0, 2.29668999, 26260.752,
-         2.31517696, 66074.9922, -2.80063796, 19845.0996, 0, 0, 0, 0, 0, 0.49777779, 1, 1,
-         2.47838569, 32135.1484, 0, 1, 0, 2.21404052, 35020.918, 0, 1, 0, 2.25548339, 53336.043, 0,
-         1, 0, 2.47168779, 87395.8906, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0]),
+        611, ['aborted', None, False, False, False, False, 0.5, 611.0, 0.0, 0.0, 0.0,
+         443.5697260090275, 140005.0917945201],
+        [-2071.92285, 1998.11731, 8208.55371, -2.19264388, 206.903168, 0.317585051, 2.19740438,
+         24236.5352, 2.65235806, 60142.3555, -1.75247872, 2878.42603, 0, 0, 0, 0, 0, 0.339444458,
+         1, 1, -2.81167912, 29012.8477, 0, 1, 0, 2.29829645, 32891.6758, 0, 1, 0, 2.52214742,
+         48963.0195, 0, 1, 0, 2.88853097, 78415.6719, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 1,
+         0]),
+    ('scenario1', 'setpoints3', 3): (
+        892, ['fuel_out', None, False, False, False, False, 0.0, 892.0, 0.0, 0.0, 0.0, 650.0,
+         214243.82319731297],
+        [-6841.10889, 11741.6172, 7854.3623, 1.28535974, 239.595322, 0, -0.704281986, 39788.8672,
+         -0.702122748, 57816.3281, 1.32867765, 13589.1992, 0, 0, 0, 0, 0, 0.49555555, 0, 0, 0, 0,
+         0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1,
+         0]),
 }
 
 
@@ -134,16 +142,16 @@ def test_episode_matches_recording(case):
 
 
 def test_cases_cover_outcomes_and_threats():
-    """The recording spans success, a kill by a SAM and by a fighter, and fuel out."""
+    """The recording spans success, a kill by a SAM and by a fighter, fuel out and an abort."""
     outcomes = {(r[0], r[1]) for _, r, _ in EXPECTED.values()}
-    assert {o for o, _ in outcomes} >= {"success", "shot_down", "fuel_out"}
+    assert {o for o, _ in outcomes} >= {"success", "shot_down", "fuel_out", "aborted"}
     assert any(k and k.startswith("sam") for _, k in outcomes)
     assert any(k and k.startswith("red") for _, k in outcomes)
 
 
 CASES = [("scenario1", "mission", 0), ("scenario2~5", "mission", 1), ("scenario3", "mission", 2),
          ("scenario4", "mission", 3), ("scenario4", "setpoints3", 3),
-         ("scenario3~1001", "setpoints7", 0)]
+         ("scenario3~1001", "setpoints7", 0), ("scenario1", "setpoints3", 3)]
 
 if __name__ == "__main__":
     import textwrap
