@@ -1,0 +1,56 @@
+"""The experiment reports' evolved picks ship as trees that fly by name, equal to the reports'."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+import bt
+import recon_env
+from baselines import list_trees, load_tree, tree_path
+from baselines.compare import load_entry
+
+REPO = Path(__file__).resolve().parents[2]
+EXPERIMENTS = ("experiment1", "experiment2", "experiment3")
+# what baselines.report writes above the picked tree: "Best evolved (RUN, steps; ...):" and the
+# tree in a fenced block
+QUOTE = re.compile(r"^Best evolved \((?P<run>ge-seed(?P<seed>\d+)),[^\n]*\n\n```\n(?P<tree>.*?)```",
+                   re.S | re.M)
+
+
+def header(text: str) -> str:
+    return "\n".join(line for line in text.splitlines() if line.startswith("#"))
+
+
+@pytest.mark.parametrize("experiment", EXPERIMENTS)
+def test_shipped_pick_is_the_tree_its_report_evaluated(experiment):
+    name = f"evolved_{experiment}"
+    assert name in list_trees()
+    text = load_tree(name)
+    vocab = recon_env.vocabulary()
+    tree = bt.parse(text, vocab, source=name)  # binds: every leaf is in the recon vocabulary
+    doc = (REPO / "docs" / "experiments" / f"{experiment}.md").read_text(encoding="utf-8")
+    quote = QUOTE.search(doc)
+    assert quote, f"{experiment}.md quotes no evolved tree"
+    assert bt.to_text(tree) == bt.to_text(bt.parse(quote["tree"], vocab))
+    # the header says where it came from, and agrees with the report on which run that was
+    head = header(text)
+    assert f"GE run {quote['run']}," in head and f"run seed {quote['seed']}." in head
+    assert f"--seed {quote['seed']} " in head and f"--config {experiment}" in head
+    assert f"{bt.complexity(tree)} nodes, depth {bt.depth(tree)}." in head
+    assert re.search(r"Commits: evolved for [0-9a-f]{7}", head)
+    for config in re.findall(r"baselines/configs/\S+\.toml", head):
+        assert (REPO / config).is_file(), config
+    # in the report's table the run's row has the same size
+    assert f"| {quote['run']} (evolved) | " in doc
+    assert re.search(rf"\| {quote['run']} \(evolved\) \|[^\n]*\| {bt.complexity(tree)} "
+                     rf"\| {bt.depth(tree)} \|", doc)
+
+
+def test_evolved_trees_load_by_name_like_the_baseline():
+    entry = load_entry("evolved_experiment3")
+    assert entry.name == "evolved_experiment3" and not entry.ppo
+    assert entry.text == tree_path("evolved_experiment3").read_text(encoding="utf-8")
+    assert load_entry("baseline").name == "baseline"
