@@ -10,7 +10,16 @@ same episodes, with "-" for nodes and depth. Scenarios are built-in names or TOM
 paths; ``--heldout N`` adds N held-out variants of each (:mod:`recon_env.variants`), each played
 on ``--heldout-seeds M`` seeds (default: ``--seeds``). Every tree plays the same seeds.
 Episodes run in a process pool with one warm env per worker and (scenario, flight model).
-Writes ``compare.md`` and ``compare.csv`` and prints the Markdown.
+Writes ``compare.md`` and ``compare.csv`` (one row per tree, scenario label and flight model)
+and ``episodes.csv`` beside them, and prints the Markdown.
+
+``episodes.csv`` has one row per episode (:class:`Episode`), so that paired statistics are
+possible (every tree flies the same scenarios and seeds): ``tree``, ``scenario`` (the scenario's
+own name, e.g. ``scenario3~1000`` for a held-out variant), ``pooled_as`` (the scenario label of
+its ``compare.csv`` row), ``kind`` (the scenario's kind tag, "" when it has none),
+``flight_model``, ``seed``, ``outcome``, ``score``, the tiers ``detected``, ``classified``,
+``reported`` and ``returned`` (0/1), ``fuel_used_kg``, ``sim_time`` (s) and
+``target_guarded_by`` ("" when the target lies in no ground site's engagement ring).
 
 Statistics: success rate with a 95 % Wilson interval; mean mission score +/- the half-width of
 a normal-approximation 95 % interval (1.96 s / sqrt(n)). The CSV also counts the episodes whose
@@ -30,7 +39,7 @@ import statistics
 from collections import Counter
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +50,7 @@ from ge.rollout import Policy, RolloutFitness
 from recon_env.scenario import Scenario
 from recon_env.variants import heldout_variants
 
-OUTCOME_COLUMNS = ("success", "shot_down", "crashed", "fuel_out", "timeout")
+OUTCOME_COLUMNS = ("success", "shot_down", "crashed", "fuel_out", "timeout", "aborted")
 Z95 = 1.959963984540054
 
 
@@ -128,6 +137,50 @@ def _task(args: tuple[Entry, Scenario, str, int]) -> dict[str, Any]:
     return play(*args)
 
 
+def scenario_kind(scenario: Scenario) -> str:
+    """The scenario's kind tag (what made it: a generator's template and difficulty), "" for a
+    scenario that carries none."""
+    return getattr(scenario, "kind", "") or ""
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One episode of a comparison: a row of ``episodes.csv``."""
+
+    tree: str
+    scenario: str  # the scenario's own name (a held-out variant's: NAME~K)
+    pooled_as: str  # the scenario label of its compare.csv row
+    kind: str
+    flight_model: str
+    seed: int
+    outcome: str
+    score: float
+    detected: int
+    classified: int
+    reported: int
+    returned: int
+    fuel_used_kg: float
+    sim_time: float
+    target_guarded_by: str  # "" for none
+
+    @classmethod
+    def of(cls, entry: Entry, label: str, scenario: Scenario, flight_model: str, seed: int,
+           mission: dict[str, Any]) -> Episode:
+        """The row of one episode from its mission record (``info["mission"]``)."""
+        tiers = mission["tiers"]
+        return cls(
+            tree=entry.name, scenario=scenario.name, pooled_as=label,
+            kind=scenario_kind(scenario), flight_model=flight_model, seed=seed,
+            outcome=mission["outcome"], score=mission["score"],
+            detected=int(tiers["detected"]), classified=int(tiers["classified"]),
+            reported=int(tiers["reported"]), returned=int(tiers["returned"]),
+            fuel_used_kg=mission["fuel_used_kg"], sim_time=mission["sim_time"],
+            target_guarded_by=mission["target_guarded_by"] or "")
+
+
+EPISODE_COLUMNS = tuple(f.name for f in fields(Episode))
+
+
 def summarise(entry: Entry, scenario: str, flight_model: str,
               missions: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """One table row from the episodes of one entry on one scenario and flight model
@@ -159,29 +212,46 @@ def summarise(entry: Entry, scenario: str, flight_model: str,
 Case = tuple[str, Scenario, Sequence[int] | None]  # label, scenario, own seeds (None: shared)
 
 
-def compare(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: Sequence[int],
-            flight_models: Sequence[str], workers: int = 1) -> list[dict[str, Any]]:
+@dataclass(frozen=True)
+class Comparison:
+    """What a comparison gives: the table's rows (``compare.csv``) and its episodes
+    (``episodes.csv``, in the order they were listed: entry, flight model, scenario, seed)."""
+
+    rows: list[dict[str, Any]]
+    episodes: list[Episode]
+
+
+def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: Sequence[int],
+                   flight_models: Sequence[str], workers: int = 1) -> Comparison:
     """Play every entry on every (scenario, flight model, seed); one row per entry, scenario
-    label and flight model (scenarios sharing a label, such as held-out variants, are pooled).
-    ``scenarios`` are (label, scenario, its own seeds or None for ``seeds``)."""
+    label and flight model (scenarios sharing a label, such as held-out variants, are pooled),
+    and every episode. ``scenarios`` are (label, scenario, its own seeds or None for
+    ``seeds``)."""
     cells = [(label, sc, seeds if own is None else own) for label, sc, own in scenarios]
-    tasks = [(e, sc, fm, seed) for e in entries for fm in flight_models
-             for _, sc, cell_seeds in cells for seed in cell_seeds]
+    plan = [(i, fm, label, sc, seed) for i in range(len(entries)) for fm in flight_models
+            for label, sc, cell_seeds in cells for seed in cell_seeds]
+    tasks = [(entries[i], sc, fm, seed) for i, fm, _, sc, seed in plan]
     if workers > 1:
         with ProcessPoolExecutor(workers) as pool:
             missions = list(pool.map(_task, tasks, chunksize=max(1, len(tasks) // (8 * workers))))
     else:
         missions = [_task(t) for t in tasks]
-    labels = list(dict.fromkeys(label for label, _, _ in cells))
-    rows, i = [], 0
-    for e in entries:
-        for fm in flight_models:
-            pooled: dict[str, list[dict[str, Any]]] = {label: [] for label in labels}
-            for label, _, cell_seeds in cells:
-                pooled[label] += missions[i:i + len(cell_seeds)]
-                i += len(cell_seeds)
-            rows += [summarise(e, label, fm, pooled[label]) for label in labels]
-    return rows
+    # one row per entry (by position: an entry listed twice gets two rows), model and label
+    pooled: dict[tuple[int, str, str], list[dict[str, Any]]] = {
+        (i, fm, label): [] for i in range(len(entries)) for fm in flight_models
+        for label, _, _ in cells}
+    for (i, fm, label, _, _), mission in zip(plan, missions, strict=True):
+        pooled[i, fm, label].append(mission)
+    rows = [summarise(entries[i], label, fm, ms) for (i, fm, label), ms in pooled.items()]
+    episodes = [Episode.of(entries[i], label, sc, fm, seed, mission)
+                for (i, fm, label, sc, seed), mission in zip(plan, missions, strict=True)]
+    return Comparison(rows, episodes)
+
+
+def compare(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: Sequence[int],
+            flight_models: Sequence[str], workers: int = 1) -> list[dict[str, Any]]:
+    """The table's rows of :func:`run_comparison`."""
+    return run_comparison(entries, scenarios, seeds, flight_models, workers).rows
 
 
 def _cell(value: Any) -> str:
@@ -190,8 +260,9 @@ def _cell(value: Any) -> str:
 
 def to_markdown(rows: Sequence[dict[str, Any]]) -> str:
     """The comparison table in Markdown."""
-    head = ("| tree | scenario | model | n | success (95 % CI) | score +/- CI | success / shot "
-            "down / crashed / fuel out / timeout | exposure s (det / trk / eng) | nodes | depth |")
+    outcomes = " / ".join(k.replace("_", " ") for k in OUTCOME_COLUMNS)
+    head = (f"| tree | scenario | model | n | success (95 % CI) | score +/- CI | {outcomes} "
+            "| exposure s (det / trk / eng) | nodes | depth |")
     lines = [head, "|" + "---|" * 10]
     for r in rows:
         lines.append(
@@ -204,16 +275,26 @@ def to_markdown(rows: Sequence[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _write_csv(path: Path, columns: Sequence[str], rows: Sequence[dict[str, Any]]) -> Path:
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(columns))
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
+
+
 def write_tables(rows: Sequence[dict[str, Any]], out: Path) -> tuple[Path, Path]:
     """Write ``compare.md`` and ``compare.csv`` into ``out``."""
     out.mkdir(parents=True, exist_ok=True)
-    md, csv_path = out / "compare.md", out / "compare.csv"
+    md = out / "compare.md"
     md.write_text(to_markdown(rows))
-    with csv_path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    return md, csv_path
+    return md, _write_csv(out / "compare.csv", list(rows[0]), rows)
+
+
+def write_episodes(episodes: Sequence[Episode], out: Path) -> Path:
+    """Write ``episodes.csv`` (one row per episode, :data:`EPISODE_COLUMNS`) into ``out``."""
+    out.mkdir(parents=True, exist_ok=True)
+    return _write_csv(out / "episodes.csv", EPISODE_COLUMNS, [asdict(e) for e in episodes])
 
 
 def scenario_list(names: Sequence[str], heldout: int,
@@ -253,11 +334,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     heldout_seeds = (None if args.heldout_seeds is None else
                      list(range(args.first_seed, args.first_seed + args.heldout_seeds)))
-    rows = compare(entries, scenario_list(args.scenarios, args.heldout, heldout_seeds), seeds,
-                   args.flight_models, args.workers)
-    md, csv_path = write_tables(rows, args.out)
-    print(to_markdown(rows))
-    print(f"written: {md} and {csv_path}")
+    result = run_comparison(entries, scenario_list(args.scenarios, args.heldout, heldout_seeds),
+                            seeds, args.flight_models, args.workers)
+    md, csv_path = write_tables(result.rows, args.out)
+    episodes_path = write_episodes(result.episodes, args.out)
+    print(to_markdown(result.rows))
+    print(f"written: {md}, {csv_path} and {episodes_path}")
     return 0
 
 
