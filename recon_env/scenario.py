@@ -156,6 +156,7 @@ class Scenario:
     ground_threats: tuple[GroundThreat, ...] = ()
     air_threats: tuple[AirThreat, ...] = ()
     wingmen: tuple[Agent, ...] = ()
+    kind: str = ""  # a tag results are grouped by (the generator's "PRESET:GROUND+AIR")
     source: str = field(default="<memory>", compare=False)
 
     @property
@@ -388,6 +389,7 @@ def parse_scenario(data: dict[str, Any], source: str = "<memory>") -> Scenario:
         raise ScenarioError(f"{source}: limits: min_speed_mps must be below max_speed_mps")
     scen = Scenario(
         name=top.text("name"), description=top.text("description", ""),
+        kind=top.text("kind", ""),
         origin_lat_deg=lat, origin_lon_deg=lon, agent=agent, home=home, route=route,
         search_area=search, sensor=sensor, comms=comms, score=score, limits=limits,
         ground_threats=tuple(_ground_threat(t) for t in top.items("ground_threats")),
@@ -409,11 +411,17 @@ def list_scenarios() -> list[str]:
 
 
 def load_scenario(name_or_path: str | Path | Scenario) -> Scenario:
-    """Load a built-in scenario by name, a scenario TOML file by path, or ``NAME~K``: variant K
-    of either (:mod:`recon_env.variants`)."""
+    """Load a built-in scenario by name, a scenario TOML file by path, ``NAME~K``: variant K
+    of either (:mod:`recon_env.variants`), or ``gen:PRESET~K``: draw K of the mission generator
+    (:mod:`recon_env.generator`)."""
     if isinstance(name_or_path, Scenario):
         return name_or_path
     text_name = str(name_or_path)
+    from recon_env import generator
+
+    generated = generator.parse_name(text_name)
+    if generated is not None:
+        return generator.generate(*generated)
     base_name, tilde, variant = text_name.rpartition("~")
     if tilde and not text_name.endswith(".toml"):
         if not variant.isdigit():

@@ -1,0 +1,187 @@
+"""The mission generator: seeded, valid, spanning the schema, and solvable by the oracle."""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from importlib import resources
+
+import gymnasium as gym
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import recon_env  # noqa: F401  (registers Recon-v0)
+from recon_env import generator
+from recon_env.fuel import fuel_need
+from recon_env.generator import (AIR_TEMPLATES, GROUND_TEMPLATES, generate, list_presets,
+                                 load_distribution, parse_distribution)
+from recon_env.oracle import fly
+from recon_env.scenario import ScenarioError, load_scenario, parse_scenario
+
+ORACLE_SHARE = 0.7  # the oracle must solve at least this share of every preset's draws
+
+
+def preset_dict(name: str = "default") -> dict:
+    text = (resources.files("recon_env") / "distributions" / f"{name}.toml").read_text()
+    return tomllib.loads(text)
+
+
+def test_presets():
+    assert {"easy", "default", "hard"} <= set(list_presets())
+
+
+def test_same_number_same_scenario_and_numbers_differ():
+    a, b = generate("default", 12), generate("default", 12)
+    assert a == b and a.kind.startswith("default:")
+    assert generate("default", 13) != a
+
+
+def test_names_work_wherever_a_scenario_is_accepted():
+    assert load_scenario("gen:hard~4") == generate("hard", 4)
+    env = gym.make("Recon-v0", scenario="gen:default~3")
+    obs, _ = env.reset(seed=0)
+    env.step(env.action_space.sample())
+    assert env.unwrapped.scenario.name == "gen:default~3"
+
+
+@pytest.mark.parametrize("name", ["gen:default", "gen:default~x", "gen:~3", "gen:nosuch~1",
+                                  "gen:default~-1"])
+def test_bad_generated_names_are_scenario_errors(name):
+    with pytest.raises(ScenarioError, match="gen:|nosuch"):
+        load_scenario(name)
+
+
+def test_printed_draw_loads_to_the_same_scenario(tmp_path, capsys):
+    assert generator.main(["hard", "21"]) == 0
+    path = tmp_path / "draw.toml"
+    path.write_text(capsys.readouterr().out)
+    assert load_scenario(path) == generate("hard", 21)
+
+
+def test_cli_error_is_one_line_and_exit_2(capsys):
+    assert generator.main(["nosuch", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "nosuch" in err
+
+
+def test_draws_span_the_schema():
+    draws = [generate("default", k) for k in range(300)]
+    kinds = Counter(s.kind.split(":")[1] for s in draws)
+    grounds = {k.split("+")[0] for k in kinds}
+    airs = {k.split("+")[1] for k in kinds}
+    assert grounds == set(GROUND_TEMPLATES) and airs == set(AIR_TEMPLATES)
+
+    def spread(values, lo_share=0.3):
+        values = sorted(values)
+        return values[-1] - values[0] > lo_share * values[-1]
+
+    assert spread([s.search_area.radius for s in draws])
+    assert spread([s.sensor.detect_range for s in draws])
+    assert spread([s.sensor.field_of_view for s in draws], 0.2)
+    assert spread([s.comms.range for s in draws])
+    assert spread([fuel_need(s).margin for s in draws[:60]], 0.2)
+    assert {len(s.route.waypoints) for s in draws} == {1, 2, 3}
+    assert any(s.agent.east or s.agent.north for s in draws)  # airborne starts
+    assert any(not s.search_area.randomize_target for s in draws)
+    kills = {t.kill.model for s in draws for t in s.ground_threats}
+    assert kills == {"exposure", "probability"}
+
+
+def test_fuel_margin_follows_the_distribution():
+    lo, hi = load_distribution("hard").range("fuel", "margin")
+    for k in range(40):
+        margin = fuel_need(generate("hard", k)).margin
+        assert lo - 0.01 <= margin <= hi + 0.01
+
+
+def test_belt_has_a_gap_and_guarded_target_is_inside_its_ring():
+    belts = guards = 0
+    for k in range(400):
+        s = generate("hard", k)
+        if s.kind.startswith("hard:belt_gap"):
+            belts += 1
+            assert 3 <= len(s.ground_threats) <= 5
+        if s.kind.startswith("hard:guarded_target"):
+            guards += 1
+            g, area = s.ground_threats[0], s.search_area
+            assert not area.randomize_target
+            assert math.hypot(g.east - area.target_east,
+                              g.north - area.target_north) <= g.engagement_radius
+    assert belts > 20 and guards > 20
+
+
+@pytest.mark.parametrize("field,value,match", [
+    (("fuel", "margin"), [2.0, 1.0], "fuel.margin"),
+    (("sensor", "detect_range_m"), "far", "sensor.detect_range_m"),
+    (("ground", "templates"), {"none": 0.0}, "ground.templates"),
+    (("ground", "templates"), {"moat": 1.0}, "moat"),
+    (("start", "at_base"), 1.5, "start.at_base"),
+])
+def test_bad_distribution_names_the_field(field, value, match):
+    data = preset_dict()
+    data[field[0]][field[1]] = value
+    with pytest.raises(ScenarioError, match=match):
+        parse_distribution(data, "my.toml")
+
+
+def test_non_utf8_distribution_file(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_bytes(b"name = \"\xff\"\n")
+    with pytest.raises(ScenarioError, match="bad.toml: not UTF-8"):
+        load_distribution(path)
+
+
+def _mutations():
+    fields = [(t, f) for t, fs in generator.RANGES.items() for f in fs]
+    fields += [(t, f) for t, fs in generator.SCALARS.items() for f in fs]
+    values = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**9, 10**9),
+                       st.lists(st.floats(allow_nan=True), max_size=3), st.text(max_size=3),
+                       st.booleans(), st.none())
+    return st.lists(st.tuples(st.sampled_from(fields), values), min_size=1, max_size=4)
+
+
+@settings(max_examples=150, deadline=None)
+@given(_mutations(), st.integers(0, 50))
+def test_any_distribution_file_gives_a_scenario_or_a_scenario_error(changes, number):
+    data = copy.deepcopy(preset_dict("default"))
+    for (table, field), value in changes:
+        if value is None:
+            data[table].pop(field, None)
+        else:
+            data[table][field] = value
+    try:
+        dist = parse_distribution(data, "my.toml")
+    except ScenarioError:
+        return
+    try:
+        scenario = generate(dist, number)
+    except ScenarioError:
+        return
+    assert parse_scenario(generator.draw_dict(dist, number), "again") == scenario
+
+
+def _oracle_successes(preset: str, numbers: range) -> int:
+    return sum(fly(f"gen:{preset}~{k}", k).outcome == "success" for k in numbers)
+
+
+def oracle_share(preset: str, draws: int) -> float:
+    halves = [range(0, draws // 2), range(draws // 2, draws)]
+    with ProcessPoolExecutor(2) as pool:
+        return sum(pool.map(_oracle_successes, [preset] * 2, halves)) / draws
+
+
+@pytest.mark.parametrize("preset", ["easy", "default", "hard"])
+def test_oracle_solves_most_draws_of_each_preset(preset):
+    share = oracle_share(preset, 2000)
+    assert share >= ORACLE_SHARE, f"{preset}: the oracle solved {share:.3f} of 2000 draws"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("preset", ["easy", "default", "hard"])
+def test_oracle_solves_most_of_10000_draws(preset):
+    share = oracle_share(preset, 10000)
+    assert share >= ORACLE_SHARE, f"{preset}: the oracle solved {share:.3f} of 10000 draws"
