@@ -17,8 +17,14 @@ from hypothesis import strategies as st
 import recon_env  # noqa: F401  (registers Recon-v0)
 from recon_env import generator
 from recon_env.fuel import fuel_need
-from recon_env.generator import (AIR_TEMPLATES, GROUND_TEMPLATES, generate, list_presets,
-                                 load_distribution, parse_distribution)
+from recon_env.generator import (
+    AIR_TEMPLATES,
+    GROUND_TEMPLATES,
+    generate,
+    list_presets,
+    load_distribution,
+    parse_distribution,
+)
 from recon_env.oracle import fly
 from recon_env.scenario import ScenarioError, load_scenario, parse_scenario
 
