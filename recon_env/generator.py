@@ -380,6 +380,58 @@ def generate(preset: str | Path | Distribution, number: int) -> Scenario:
     return parse_scenario(data, f"{data['name']} (generated from {dist.origin_file})")
 
 
+MAX_SITES = {"none": 0, "single_site": 1, "belt_gap": 5, "guarded_target": 1, "astride_route": 1}
+MAX_FIGHTERS = {"none": 0, "patrol_near_home": 1, "patrol_over_area": 1, "crossing_patrols": 2}
+
+
+def outside(dist: Distribution, scenario: Scenario) -> list[str]:
+    """Why ``scenario`` is a mission ``dist`` never draws (empty if every checked feature lies
+    inside its ranges): sizes, sensor, comms, fuel margin, start, time, threat counts."""
+    from recon_env.fuel import fuel_need
+
+    sc, area, sensor = scenario, scenario.search_area, scenario.sensor
+    need = fuel_need(sc)
+    home = (sc.home.east, sc.home.north)
+    start = math.hypot(sc.agent.east - home[0], sc.agent.north - home[1])
+    features = [
+        ("geometry", "area_distance_m", math.hypot(area.east - home[0], area.north - home[1])),
+        ("geometry", "area_radius_m", area.radius),
+        ("geometry", "waypoints", len(sc.route.waypoints)),
+        ("sensor", "detect_range_m", sensor.detect_range),
+        ("sensor", "classify_fraction", sensor.classify_range / sensor.detect_range),
+        ("sensor", "field_of_view_deg", math.degrees(sensor.field_of_view)),
+        ("sensor", "dwell_s", sensor.dwell_s),
+        ("sensor", "wide_dwell_rate", sensor.wide_dwell_rate),
+        ("comms", "range_m", sc.comms.range),
+        ("comms", "transmit_s", sc.comms.transmit_s),
+        ("fuel", "margin", need.margin),
+    ]
+    if start > sc.home.radius or dist.scalars["start"]["at_base"] == 0.0:
+        features.append(("start", "airborne_distance_m", start))
+    reasons = []
+    for table, key, value in features:
+        lo, hi = dist.range(table, key)
+        if key == "area_distance_m":  # the area is moved off the route's end afterwards
+            offset = dist.range("geometry", "area_offset_m")[1]
+            lo, hi = max(0.0, lo - offset), hi + offset
+        slack = 1e-6 + 0.01 * max(abs(lo), abs(hi))  # the files' rounding
+        if not lo - slack <= value <= hi + slack:
+            reasons.append(f"{table}.{key} = {value:.4g} outside [{lo:g}, {hi:g}]")
+    floor, (f_lo, f_hi) = dist.scalars["limits"]["min_time_limit_s"], dist.range("limits",
+                                                                                "time_factor")
+    if not max(floor, f_lo * need.time_s) - 1.0 <= sc.limits.time_limit_s \
+            <= max(floor, f_hi * need.time_s) + 1.0:
+        reasons.append(f"limits.time_limit_s = {sc.limits.time_limit_s:g} outside "
+                       f"max({floor:g}, [{f_lo:g}, {f_hi:g}] x the flight time)")
+    sites = max(n for t, n in MAX_SITES.items() if dist.templates["ground"][t] > 0)
+    fighters = max(n for t, n in MAX_FIGHTERS.items() if dist.templates["air"][t] > 0)
+    if len(sc.ground_threats) > sites:
+        reasons.append(f"{len(sc.ground_threats)} ground sites, more than its {sites}")
+    if len(sc.air_threats) > fighters:
+        reasons.append(f"{len(sc.air_threats)} fighters, more than its {fighters}")
+    return reasons
+
+
 def parse_name(name: str) -> tuple[str, int] | None:
     """``gen:PRESET~K`` -> (PRESET, K); None for names without the ``gen:`` prefix."""
     if not name.startswith(PREFIX):
