@@ -37,7 +37,7 @@ import math
 import os
 import statistics
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -48,6 +48,8 @@ import recon_env
 from baselines import load_tree, tree_path
 from ge.rollout import Policy, RolloutFitness
 from recon_env.scenario import Scenario
+from recon_env.suite import CURRENT as SUITE_CURRENT
+from recon_env.suite import load_suite
 from recon_env.variants import heldout_variants
 
 OUTCOME_COLUMNS = ("success", "shot_down", "crashed", "fuel_out", "timeout", "aborted")
@@ -222,11 +224,14 @@ class Comparison:
 
 
 def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: Sequence[int],
-                   flight_models: Sequence[str], workers: int = 1) -> Comparison:
+                   flight_models: Sequence[str], workers: int = 1,
+                   pools: Mapping[str, str] | None = None) -> Comparison:
     """Play every entry on every (scenario, flight model, seed); one row per entry, scenario
     label and flight model (scenarios sharing a label, such as held-out variants, are pooled),
     and every episode. ``scenarios`` are (label, scenario, its own seeds or None for
-    ``seeds``)."""
+    ``seeds``); ``pools`` maps labels to a further label whose row pools them all (the suite's
+    files into one "all" row), after the rows of its labels."""
+    pools = pools or {}
     cells = [(label, sc, seeds if own is None else own) for label, sc, own in scenarios]
     plan = [(i, fm, label, sc, seed) for i in range(len(entries)) for fm in flight_models
             for label, sc, cell_seeds in cells for seed in cell_seeds]
@@ -237,11 +242,14 @@ def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: S
     else:
         missions = [_task(t) for t in tasks]
     # one row per entry (by position: an entry listed twice gets two rows), model and label
+    labels = list(dict.fromkeys([label for label, _, _ in cells] + list(pools.values())))
     pooled: dict[tuple[int, str, str], list[dict[str, Any]]] = {
         (i, fm, label): [] for i in range(len(entries)) for fm in flight_models
-        for label, _, _ in cells}
+        for label in labels}
     for (i, fm, label, _, _), mission in zip(plan, missions, strict=True):
         pooled[i, fm, label].append(mission)
+        if label in pools:
+            pooled[i, fm, pools[label]].append(mission)
     rows = [summarise(entries[i], label, fm, ms) for (i, fm, label), ms in pooled.items()]
     episodes = [Episode.of(entries[i], label, sc, fm, seed, mission)
                 for (i, fm, label, sc, seed), mission in zip(plan, missions, strict=True)]
@@ -316,7 +324,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                                  description="Compare behaviour trees on recon scenarios.")
     ap.add_argument("--trees", nargs="+", default=["baseline"],
                     help="shipped tree names, .bt files, ge run folders or ppo:FOLDER")
-    ap.add_argument("--scenarios", nargs="+", default=recon_env.list_scenarios())
+    ap.add_argument("--scenarios", nargs="+",
+                    help="built-in names, TOML paths, NAME~K, gen:PRESET~K (default: the "
+                         "built-ins, or none with --suite)")
+    ap.add_argument("--suite", nargs="?", const=SUITE_CURRENT, metavar="VERSION",
+                    help=f"fly the out-of-family suite (default version {SUITE_CURRENT}), a row "
+                         "per file and one pooling them; for reports only, never for choosing")
     ap.add_argument("--seeds", type=int, default=30, help="episodes per cell: seeds 0..N-1")
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--flight-models", nargs="+", default=["kinematic"],
@@ -334,8 +347,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     heldout_seeds = (None if args.heldout_seeds is None else
                      list(range(args.first_seed, args.first_seed + args.heldout_seeds)))
-    result = run_comparison(entries, scenario_list(args.scenarios, args.heldout, heldout_seeds),
-                            seeds, args.flight_models, args.workers)
+    names = args.scenarios if args.scenarios is not None else (
+        [] if args.suite else recon_env.list_scenarios())
+    cases = scenario_list(names, args.heldout, heldout_seeds)
+    pools: dict[str, str] = {}
+    if args.suite:
+        suite = load_suite(args.suite)
+        cases += [(sc.name, sc, None) for sc in suite]
+        pools = {sc.name: f"suite {args.suite} (all {len(suite)})" for sc in suite}
+    result = run_comparison(entries, cases, seeds, args.flight_models, args.workers, pools)
     md, csv_path = write_tables(result.rows, args.out)
     episodes_path = write_episodes(result.episodes, args.out)
     print(to_markdown(result.rows))

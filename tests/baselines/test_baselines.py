@@ -162,3 +162,20 @@ def test_chosen_baseline_flies_like_variant_b():
             done = term or trunc
     assert bt.complexity(bt.parse(load_tree("baseline"))) < bt.complexity(
         bt.parse(load_tree("variant_b_root_reset")))
+
+
+def test_compare_flies_the_suite_with_a_pooled_row(tmp_path):
+    import csv
+
+    from recon_env.suite import load_suite
+
+    suite = load_suite()
+    assert main(["--trees", "baseline", "--suite", "--seeds", "1", "--workers", "1",
+                 "--out", str(tmp_path)]) == 0
+    rows = list(csv.DictReader((tmp_path / "compare.csv").open()))
+    assert [r["scenario"] for r in rows] == [sc.name for sc in suite] + [
+        f"suite v1 (all {len(suite)})"]
+    assert int(rows[-1]["episodes"]) == len(suite)
+    assert sum(int(r["n_success"]) for r in rows[:-1]) == int(rows[-1]["n_success"])
+    kinds = {r["kind"] for r in csv.DictReader((tmp_path / "episodes.csv").open())}
+    assert kinds == {sc.kind for sc in suite}
