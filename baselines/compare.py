@@ -6,12 +6,16 @@
 Trees are shipped baseline names, tree files (bt text form) or ge run folders (their
 ``summary.json``: the trimmed, else pruned, best tree); ``ppo:FOLDER`` (or a path to its
 ``model.zip``) is a policy trained by :mod:`baselines.ppo` (needs stable-baselines3), flown on the
-same episodes, with "-" for nodes and depth. Scenarios are built-in names or TOML
-paths; ``--heldout N`` adds N held-out variants of each (:mod:`recon_env.variants`), each played
-on ``--heldout-seeds M`` seeds (default: ``--seeds``). Every tree plays the same seeds.
-Episodes run in a process pool with one warm env per worker and (scenario, flight model).
-Writes ``compare.md`` and ``compare.csv`` (one row per tree, scenario label and flight model)
-and ``episodes.csv`` beside them, and prints the Markdown.
+same episodes, with "-" for nodes and depth. Scenarios are built-in names, TOML
+paths, ``NAME~K`` variants or ``gen:PRESET~K`` generator draws; ``--suite [VERSION]`` adds the
+out-of-family suite (:mod:`recon_env.suite`: a row per file and one pooling them; for reports
+only, never for choosing a tree or a setting); ``--heldout N`` adds N held-out variants of each
+(:mod:`recon_env.variants`), each played on ``--heldout-seeds M`` seeds (default: ``--seeds``).
+Every tree plays the same seeds. Episodes run in a process pool with one warm env per worker
+and (scenario, flight model).
+Writes ``compare.md`` and ``compare.csv`` (one row per tree, scenario label and flight model),
+``pivot.md`` (success with its interval, a column per tree) and ``episodes.csv`` beside them,
+and prints the Markdown.
 
 ``episodes.csv`` has one row per episode (:class:`Episode`), so that paired statistics are
 possible (every tree flies the same scenarios and seeds): ``tree``, ``scenario`` (the scenario's
@@ -283,6 +287,22 @@ def to_markdown(rows: Sequence[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def to_pivot(rows: Sequence[dict[str, Any]]) -> str:
+    """Success rates with Wilson intervals, a row per scenario label and flight model and a
+    column per tree: the form the README and docs quote."""
+    trees = list(dict.fromkeys(r["tree"] for r in rows))
+    cells = {(r["scenario"], r["flight_model"], r["tree"]): r for r in rows}
+    keys = list(dict.fromkeys((r["scenario"], r["flight_model"]) for r in rows))
+    lines = [f"| scenario | model | n | {' | '.join(trees)} |", "|" + "---|" * (3 + len(trees))]
+    for scenario, model in keys:
+        row = [cells.get((scenario, model, t)) for t in trees]
+        n = next(r["episodes"] for r in row if r is not None)
+        text = [f"{r['success_rate']:.2f} ({r['success_ci_low']:.2f}-{r['success_ci_high']:.2f})"
+                if r else "" for r in row]
+        lines.append(f"| {scenario} | {model} | {n} | {' | '.join(text)} |")
+    return "\n".join(lines) + "\n"
+
+
 def _write_csv(path: Path, columns: Sequence[str], rows: Sequence[dict[str, Any]]) -> Path:
     with path.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(columns))
@@ -292,10 +312,11 @@ def _write_csv(path: Path, columns: Sequence[str], rows: Sequence[dict[str, Any]
 
 
 def write_tables(rows: Sequence[dict[str, Any]], out: Path) -> tuple[Path, Path]:
-    """Write ``compare.md`` and ``compare.csv`` into ``out``."""
+    """Write ``compare.md``, ``pivot.md`` (:func:`to_pivot`) and ``compare.csv`` into ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     md = out / "compare.md"
     md.write_text(to_markdown(rows))
+    (out / "pivot.md").write_text(to_pivot(rows))
     return md, _write_csv(out / "compare.csv", list(rows[0]), rows)
 
 

@@ -179,3 +179,14 @@ def test_compare_flies_the_suite_with_a_pooled_row(tmp_path):
     assert sum(int(r["n_success"]) for r in rows[:-1]) == int(rows[-1]["n_success"])
     kinds = {r["kind"] for r in csv.DictReader((tmp_path / "episodes.csv").open())}
     assert kinds == {sc.kind for sc in suite}
+
+
+def test_pivot_has_a_column_per_tree_and_a_row_per_scenario_and_model():
+    from baselines.compare import to_pivot
+
+    rows = compare([load_entry("baseline"), load_entry("classify_first")],
+                   scenario_list(["scenario1"], 0), [0, 1], ["kinematic"])
+    lines = to_pivot(rows).splitlines()
+    assert lines[0] == "| scenario | model | n | baseline | classify_first |"
+    assert lines[2].startswith("| scenario1 | kinematic | 2 | 1.00 (0.34-1.00) | ")
+    assert len(lines) == 3
