@@ -40,17 +40,19 @@ import json
 import math
 import os
 import statistics
-from collections import Counter
+from collections import Counter, OrderedDict
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
+import gymnasium
+
 import bt
 import recon_env
 from baselines import load_tree, tree_path
-from ge.rollout import Policy, RolloutFitness
+from recon_env.mission import MissionRecord
 from recon_env.scenario import Scenario
 from recon_env.suite import CURRENT as SUITE_CURRENT
 from recon_env.suite import load_suite
@@ -113,11 +115,12 @@ def wilson(successes: int, n: int) -> tuple[float, float]:
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-_FLYERS: dict[str, RolloutFitness] = {}  # one per flight model, warm envs per scenario
-_DECIDERS: dict[str, bt.Tree | Policy] = {}  # parsed trees and loaded PPO policies
+ENV_POOL = 24  # warm envs kept per process, most recently used
+_ENVS: OrderedDict[tuple[Scenario, str], gymnasium.Env] = OrderedDict()
+_DECIDERS: dict[str, bt.Tree | bt.Policy] = {}  # parsed trees and loaded PPO policies
 
 
-def _decider(entry: Entry) -> bt.Tree | Policy:
+def _decider(entry: Entry) -> bt.Tree | bt.Policy:
     key = entry.ppo or entry.text
     if key not in _DECIDERS:
         if entry.ppo:
@@ -129,17 +132,29 @@ def _decider(entry: Entry) -> bt.Tree | Policy:
     return _DECIDERS[key]
 
 
+def warm_env(scenario: Scenario, flight_model: str) -> gymnasium.Env:
+    """The process's warm ``Recon-v0`` on ``scenario`` and ``flight_model`` (built on first
+    use; the least recently used beyond :data:`ENV_POOL` are closed)."""
+    key = (scenario, flight_model)
+    if key in _ENVS:
+        _ENVS.move_to_end(key)
+    else:
+        _ENVS[key] = gymnasium.make("Recon-v0", scenario=scenario, flight_model=flight_model)
+        while len(_ENVS) > ENV_POOL:
+            _ENVS.popitem(last=False)[1].close()
+    return _ENVS[key]
+
+
 def play(subject: str | Entry, scenario: Scenario, flight_model: str, seed: int
-         ) -> dict[str, Any]:
-    """One episode of a tree (its text) or entry; its ``info["mission"]`` record. Envs, trees
-    and policies stay warm per process."""
+         ) -> MissionRecord:
+    """One episode of a tree (its text) or entry: its mission record. Envs, trees and
+    policies stay warm per process."""
     entry = subject if isinstance(subject, Entry) else Entry("", subject)
-    flyer = _FLYERS.setdefault(flight_model, RolloutFitness(flight_model=flight_model))
-    info, *_ = flyer.play(_decider(entry), scenario, seed)
-    return info["mission"]
+    episode = bt.play(warm_env(scenario, flight_model), _decider(entry), seed)
+    return MissionRecord.from_info(episode.info, scenario_kind(scenario))
 
 
-def _task(args: tuple[Entry, Scenario, str, int]) -> dict[str, Any]:
+def _task(args: tuple[Entry, Scenario, str, int]) -> MissionRecord:
     return play(*args)
 
 
@@ -171,30 +186,29 @@ class Episode:
 
     @classmethod
     def of(cls, entry: Entry, label: str, scenario: Scenario, flight_model: str, seed: int,
-           mission: dict[str, Any]) -> Episode:
-        """The row of one episode from its mission record (``info["mission"]``)."""
-        tiers = mission["tiers"]
+           mission: MissionRecord) -> Episode:
+        """The row of one episode from its mission record."""
         return cls(
             tree=entry.name, scenario=scenario.name, pooled_as=label,
             kind=scenario_kind(scenario), flight_model=flight_model, seed=seed,
-            outcome=mission["outcome"], score=mission["score"],
-            detected=int(tiers["detected"]), classified=int(tiers["classified"]),
-            reported=int(tiers["reported"]), returned=int(tiers["returned"]),
-            fuel_used_kg=mission["fuel_used_kg"], sim_time=mission["sim_time"],
-            target_guarded_by=mission["target_guarded_by"] or "")
+            outcome=mission.outcome, score=mission.score,
+            detected=int(mission.detected), classified=int(mission.classified),
+            reported=int(mission.reported), returned=int(mission.returned),
+            fuel_used_kg=mission.fuel_used_kg, sim_time=mission.sim_time,
+            target_guarded_by=mission.target_guarded_by or "")
 
 
 EPISODE_COLUMNS = tuple(f.name for f in fields(Episode))
 
 
 def summarise(entry: Entry, scenario: str, flight_model: str,
-              missions: Sequence[dict[str, Any]]) -> dict[str, Any]:
+              missions: Sequence[MissionRecord]) -> dict[str, Any]:
     """One table row from the episodes of one entry on one scenario and flight model
     (complexity and depth None for a PPO policy)."""
     n = len(missions)
-    outcomes = Counter(m["outcome"] for m in missions)
-    scores = [m["score"] for m in missions]
-    guarded = [m for m in missions if m["target_guarded_by"]]
+    outcomes = Counter(m.outcome for m in missions)
+    scores = [m.score for m in missions]
+    guarded = [m for m in missions if m.target_guarded_by]
     lo, hi = wilson(outcomes["success"], n)
     sd = statistics.stdev(scores) if n > 1 else 0.0
     row = {
@@ -204,10 +218,11 @@ def summarise(entry: Entry, scenario: str, flight_model: str,
         **{f"n_{k}": outcomes[k] for k in OUTCOME_COLUMNS},
         "n_other": n - sum(outcomes[k] for k in OUTCOME_COLUMNS),
         "n_guarded": len(guarded),
-        "n_guarded_success": sum(m["outcome"] == "success" for m in guarded),
+        "n_guarded_success": sum(m.success for m in guarded),
     }
     for level in ("detected", "tracked", "engaged"):
-        row[f"exposure_{level}_s"] = statistics.fmean(m["exposure_s"][level] for m in missions)
+        row[f"exposure_{level}_s"] = statistics.fmean(getattr(m, f"exposure_{level}_s")
+                                                      for m in missions)
     row["complexity"] = row["depth"] = None
     if not entry.ppo:
         tree = bt.parse(entry.text, recon_env.vocabulary(), source=entry.name)
@@ -247,7 +262,7 @@ def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: S
         missions = [_task(t) for t in tasks]
     # one row per entry (by position: an entry listed twice gets two rows), model and label
     labels = list(dict.fromkeys([label for label, _, _ in cells] + list(pools.values())))
-    pooled: dict[tuple[int, str, str], list[dict[str, Any]]] = {
+    pooled: dict[tuple[int, str, str], list[MissionRecord]] = {
         (i, fm, label): [] for i in range(len(entries)) for fm in flight_models
         for label in labels}
     for (i, fm, label, _, _), mission in zip(plan, missions, strict=True):

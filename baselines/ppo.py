@@ -50,9 +50,11 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
+import bt
 import recon_env
 from ge.config import FAMILY, EvaluationSection, load_config
 from ge.rollout import RolloutFitness
+from recon_env.mission import MissionRecord
 
 VALIDATION_SEED = EvaluationSection.validation_seed  # training seeds stay below it
 MODEL, NORMALISER, META = "model.zip", "vecnormalize.pkl", "ppo.json"
@@ -119,11 +121,11 @@ class MissionLog(BaseCallback):
 
     def _on_step(self) -> bool:
         for info in self.locals["infos"]:
-            mission = info.get("mission")
-            if mission is not None:
+            if "mission" in info:
+                mission = MissionRecord.from_info(info)
                 self.episodes += 1
-                self.outcomes[mission["outcome"]] += 1
-                self.recent.append((mission["score"], mission["outcome"] == "success"))
+                self.outcomes[mission.outcome] += 1
+                self.recent.append((mission.score, mission.success))
         return True
 
     def _on_rollout_end(self) -> None:
@@ -224,12 +226,11 @@ class StepCounter(RolloutFitness):
     env_steps = 0
     episodes = 0
 
-    def play(self, tree: Any, scenario: Any, seed: int, trace: Any = None
-             ) -> tuple[dict[str, Any], int, float, bool]:
-        info, steps, ret, truncated = super().play(tree, scenario, seed, trace)
-        self.env_steps += steps
+    def play(self, tree: Any, scenario: Any, seed: int, trace: Any = None) -> bt.Episode:
+        played = super().play(tree, scenario, seed, trace)
+        self.env_steps += played.steps
         self.episodes += 1
-        return info, steps, ret, truncated
+        return played
 
 
 def ge_steps(config: Path, out: Path) -> dict[str, Any]:

@@ -19,7 +19,6 @@ import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import gymnasium as gym
 from PIL import Image
@@ -27,6 +26,7 @@ from PIL import Image
 import bt
 from baselines.compare import load_entry
 from recon_env.flight import FLIGHT_MODELS
+from recon_env.mission import MissionRecord
 from recon_env.render import MapRenderer
 from recon_env.scenario import ScenarioError
 from recon_env.tacview import TacviewRecorder
@@ -39,7 +39,7 @@ GIF_SECONDS, GIF_HOLD_MS, GIF_MIN_MS = 10.0, 2500, 40
 class Replay:
     """What a replay produced: the mission record and the three files."""
 
-    mission: dict[str, Any]
+    mission: MissionRecord
     png: Path
     gif: Path
     acmi: Path
@@ -134,25 +134,24 @@ def replay(tree: str, scenario: str, seed: int, out: str | Path,
         bt.write_picture(dot, tree_png)
     except bt.GraphvizError as error:
         tree_png, note = None, str(error)
-    return Replay(info["mission"], paths["png"], paths["gif"], paths["acmi"], tree_dot,
-                  tree_png, note)
+    return Replay(MissionRecord.from_info(info), paths["png"], paths["gif"], paths["acmi"],
+                  tree_dot, tree_png, note)
 
 
-def summary_text(mission: dict[str, Any]) -> str:
+def summary_text(mission: MissionRecord) -> str:
     """The mission record as a few lines for people."""
-    tiers = ", ".join(name for name, reached in mission["tiers"].items() if reached) or "none"
-    lines = [f"outcome {mission['outcome']}   score {mission['score']:.3f}   "
-             f"time {mission['sim_time']:.0f} s",
+    tiers = ", ".join(name for name, reached in mission.tiers.items() if reached) or "none"
+    lines = [f"outcome {mission.outcome}   score {mission.score:.3f}   "
+             f"time {mission.sim_time:.0f} s",
              f"tiers reached: {tiers}"]
-    if mission["target_guarded_by"]:
-        lines.append(f"target inside the engagement ring of {mission['target_guarded_by']}")
-    for name, agent in mission["agents"].items():
-        exposure = ", ".join(f"{level} {seconds:.0f} s" for level, seconds
-                             in agent["exposure_s"].items())
-        killed = f"   killed by {agent['killed_by']}" if agent["killed_by"] else ""
-        lines.append(f"{name}: {agent['outcome']}   fuel used {agent['fuel_used_kg']:.0f} kg   "
-                     f"flown {agent['distance_flown_m'] / 1000:.1f} km   "
-                     f"exposure {exposure}{killed}")
+    if mission.target_guarded_by:
+        lines.append(f"target inside the engagement ring of {mission.target_guarded_by}")
+    killed = f"   killed by {mission.killed_by}" if mission.killed_by else ""
+    lines.append(f"fuel used {mission.fuel_used_kg:.0f} kg   flown "
+                 f"{mission.distance_flown_m / 1000:.1f} km   exposure detected "
+                 f"{mission.exposure_detected_s:.0f} s, tracked "
+                 f"{mission.exposure_tracked_s:.0f} s, engaged "
+                 f"{mission.exposure_engaged_s:.0f} s{killed}")
     return "\n".join(lines)
 
 

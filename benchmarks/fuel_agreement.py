@@ -19,24 +19,19 @@ import statistics
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 
-import bt
-from baselines.compare import load_entry
-from ge.rollout import RolloutFitness
+from baselines.compare import load_entry, play
+from recon_env.scenario import load_scenario
 
 Episode = tuple[str, float, float]  # outcome, fuel used (kg), distance flown (km)
 
 
 def fly(tree: str, model: str, cases: list[tuple[str, int]]) -> list[Episode]:
     """Every case's outcome, fuel used and distance flown on one flight model."""
-    fitness = RolloutFitness(scenarios=(cases[0][0],), flight_model=model)
-    parsed = bt.parse(load_entry(tree).text)
+    entry = load_entry(tree)
     out = []
     for scenario, seed in cases:
-        info, *_ = fitness.play(parsed, scenario, seed)
-        mission = info["mission"]
-        (agent,) = mission["agents"].values()
-        out.append((mission["outcome"], agent["fuel_used_kg"],
-                    agent["distance_flown_m"] / 1000.0))
+        mission = play(entry, load_scenario(scenario), model, seed)
+        out.append((mission.outcome, mission.fuel_used_kg, mission.distance_flown_m / 1000.0))
     return out
 
 

@@ -4,10 +4,12 @@ BT.CPP XML interchange, rendering, metrics and simplification. Knows nothing of 
     tree = bt.parse("fallback(sequence(target_detected, orbit_target), follow_route)")
     policy = bt.BTPolicy(tree, env.unwrapped.vocabulary)
     policy.reset(); action = policy(obs)
+    episode = bt.play(env, tree, seed=0)   # one whole episode: return, steps, last info
 """
 
 from bt.btcpp_xml import TreeXmlError, from_xml, to_xml
 from bt.engine import BoundTree, Trace, bind
+from bt.episode import Episode, Policy, play
 from bt.metrics import complexity, depth
 from bt.nodes import KINDS, Node, Tree, TreeStructureError, leaf, node
 from bt.policy import BTPolicy
@@ -31,6 +33,8 @@ __all__ = [
     "BindError",
     "BoundTree",
     "ConditionSpec",
+    "Episode",
+    "Policy",
     "Node",
     "Status",
     "Trace",
@@ -47,6 +51,7 @@ __all__ = [
     "node",
     "parse",
     "parse_file",
+    "play",
     "possible",
     "prune",
     "reductions",

@@ -30,7 +30,7 @@ import functools
 import importlib
 import statistics
 from collections.abc import Callable, Sequence
-from typing import Any, Protocol
+from typing import Any
 
 import gymnasium
 
@@ -41,14 +41,6 @@ from ge.fitness import Fitness
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
 CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
-
-
-class Policy(Protocol):
-    """An ``obs -> action`` decider with a ``reset()`` at the start of every episode."""
-
-    def reset(self) -> None: ...
-
-    def __call__(self, obs: Any) -> Any: ...
 
 
 class RolloutFitness:
@@ -120,35 +112,26 @@ class RolloutFitness:
         """The env's vocabulary (the names a tree may use)."""
         return self.env(self.cases((0,))[0][0]).unwrapped.vocabulary
 
-    def play(self, tree: bt.Tree | Policy, scenario: Any, seed: int,
-             trace: bt.Trace | None = None) -> tuple[dict[str, Any], int, float, bool]:
-        """Fly one episode of ``tree`` (or of any :class:`Policy`, e.g. a trained network): its
-        last ``info``, steps, return and truncation."""
+    def play(self, tree: bt.Tree | bt.Policy, scenario: Any, seed: int,
+             trace: bt.Trace | None = None) -> bt.Episode:
+        """Fly one episode of ``tree`` (or of any :class:`bt.Policy`, e.g. a trained network)."""
         env = self.env(scenario)
-        policy = (bt.BTPolicy(tree, env.unwrapped.vocabulary, trace)
-                  if isinstance(tree, bt.Node) else tree)
-        policy.reset()
-        obs, info = env.reset(seed=seed)
-        steps, ret = 0, 0.0
-        while True:
-            obs, reward, terminated, truncated, info = env.step(policy(obs))
-            steps += 1
-            ret += float(reward)
-            if terminated or truncated:
-                return info, steps, ret, truncated
+        return bt.play(env, tree, seed, env.unwrapped.vocabulary, trace)
 
     def episode(self, tree: bt.Tree, scenario: str, seed: int,
                 trace: bt.Trace | None = None) -> dict[str, Any]:
-        """Play one episode of ``tree`` and return its mission summary."""
-        info, steps, ret, truncated = self.play(tree, scenario, seed, trace)
-        mission = info.get("mission", {})
+        """Play one episode of ``tree`` and return its mission summary (a JSON-friendly case
+        record: the fitness logs it)."""
+        played = self.play(tree, scenario, seed, trace)
+        mission = played.info.get("mission", {})
         return {
             "scenario": scenario,
             "seed": seed,
-            "score": float(mission.get("score", ret)),
-            "outcome": mission.get("outcome", "truncated" if truncated else "terminated"),
-            "steps": steps,
-            "return": ret,
+            "score": float(mission.get("score", played.total_return)),
+            "outcome": mission.get("outcome",
+                                   "truncated" if played.truncated else "terminated"),
+            "steps": played.steps,
+            "return": played.total_return,
             "tiers": dict(mission.get("tiers", {})),
             "target_guarded_by": mission.get("target_guarded_by"),
         }

@@ -10,6 +10,7 @@ from gymnasium.envs.registration import register, registry
 
 from recon_env import _pure  # noqa: F401  (first: it may redirect the imports below)
 from recon_env.env import InvalidActionError, ReconEnv
+from recon_env.mission import MissionRecord
 from recon_env.parallel import ReconParallelEnv, aec_env, parallel_env
 from recon_env.scenario import Scenario, ScenarioError, list_scenarios, load_scenario
 from recon_env.tacview import TacviewParallelRecorder, TacviewRecorder
@@ -20,7 +21,8 @@ if "Recon-v0" not in registry:
     register(id="Recon-v0", entry_point="recon_env.env:ReconEnv")
 
 __all__ = [
-    "InvalidActionError", "ReconEnv", "ReconParallelEnv", "RedVocabulary", "Scenario",
-    "ScenarioError", "TacviewParallelRecorder", "TacviewRecorder", "Vocabulary", "World",
-    "aec_env", "list_scenarios", "load_scenario", "parallel_env", "red_vocabulary", "vocabulary",
+    "InvalidActionError", "MissionRecord", "ReconEnv", "ReconParallelEnv", "RedVocabulary",
+    "Scenario", "ScenarioError", "TacviewParallelRecorder", "TacviewRecorder", "Vocabulary",
+    "World", "aec_env", "list_scenarios", "load_scenario", "parallel_env", "red_vocabulary",
+    "vocabulary",
 ]

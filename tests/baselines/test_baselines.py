@@ -30,8 +30,8 @@ def test_each_tree_flies_every_scenario(name):
     outcomes = {}
     for sc in SCENARIOS:
         mission = play(load_tree(name), recon_env.load_scenario(sc), "kinematic", 0)
-        assert mission["outcome"] in OUTCOMES
-        outcomes[sc] = mission["outcome"]
+        assert mission.outcome in OUTCOMES
+        outcomes[sc] = mission.outcome
     if name == "baseline":
         assert outcomes["scenario1"] == "success"
 
@@ -40,7 +40,7 @@ def test_reset_on_tick_placement_matters():
     """The thesis compared baselines differing only in reset-on-tick decorators: so do we.
     Without resets the memory fallback keeps flying a branch whose guard no longer holds."""
     sc = recon_env.load_scenario("scenario3")
-    wins = {name: sum(play(load_tree(name), sc, "kinematic", seed)["outcome"] == "success"
+    wins = {name: sum(play(load_tree(name), sc, "kinematic", seed).outcome == "success"
                       for seed in range(6))
             for name in ("variant_a_no_reset", "variant_c_priority_reset")}
     assert wins["variant_a_no_reset"] == 0 and wins["variant_c_priority_reset"] >= 2
@@ -53,9 +53,9 @@ def test_classify_first_classifies_a_guarded_target():
     sc = recon_env.load_scenario("scenario1~100")
     base, first = (play(load_tree(name), sc, "kinematic", 100)
                    for name in ("baseline", "classify_first"))
-    assert base["target_guarded_by"] == first["target_guarded_by"] == "sam-extra"
-    assert (base["outcome"], base["tiers"]["classified"]) == ("fuel_out", False)
-    assert first["outcome"] == "success"
+    assert base.target_guarded_by == first.target_guarded_by == "sam-extra"
+    assert (base.outcome, base.classified) == ("fuel_out", False)
+    assert first.outcome == "success"
 
 
 def test_wilson_interval():

@@ -20,6 +20,7 @@ from baselines.compare import (
     scenario_list,
     to_markdown,
 )
+from recon_env.mission import MissionRecord
 
 COLUMNS = ("tree", "scenario", "kind", "flight_model", "seed", "outcome", "score", "detected",
            "classified", "reported", "returned", "fuel_used_kg", "sim_time", "target_guarded_by")
@@ -75,10 +76,10 @@ def test_held_out_episodes_name_their_variant_and_row():
 
 
 def test_kind_is_read_from_the_scenario_when_it_has_one():
-    mission = {"outcome": "aborted", "score": 0.4, "sim_time": 812.0, "fuel_used_kg": 901.5,
-               "target_guarded_by": None,
-               "tiers": {"detected": True, "classified": False, "reported": False,
-                         "returned": False}}
+    mission = MissionRecord.from_info({"mission": {
+        "outcome": "aborted", "score": 0.4, "sim_time": 812.0, "fuel_used_kg": 901.5,
+        "target_guarded_by": None, "tiers": {"detected": True, "classified": False,
+                                             "reported": False, "returned": False}}})
     tagged = SimpleNamespace(name="gen:hard~3", kind="belt_with_gap/hard")
     e = Episode.of(Entry("t", "climb"), "gen:hard", tagged, "jsbsim", 7, mission)
     assert (e.kind, e.scenario, e.outcome, e.detected, e.classified) == (
