@@ -14,12 +14,12 @@ Dict flattened by ``gymnasium.wrappers.FlattenObservation`` and scaled by SB3's
 ``VecNormalize`` (running mean and variance, saved with the model and frozen at evaluation);
 rewards are the env's own, so an episode's return is its mission score.
 
-Training episodes are drawn as ge's rollout fitness draws them (``ge.rollout.RolloutFitness``
-and its warm env pool are reused): on ``"NAME~*"`` episode seed ``k`` plays variant ``k`` of
-NAME, on a plain scenario seed ``k`` is the episode seed. Seeds run from ``--first-seed`` up
-and wrap around below the validation seeds (900, ``ge.config``), so no training episode sees a
-validation or held-out (>= 1000) seed; with ``--n-envs`` copies, copy ``i`` plays every
-``n``-th seed from ``first + i``.
+Training episodes are drawn as ge's recon fitness draws them (``ge.fitnesses.recon.RolloutFitness``
+and its warm env pool are reused): on ``"NAME~*"`` episode seed ``k`` plays variant ``k`` of NAME,
+on a plain scenario seed ``k`` is the episode seed. Seeds run from ``--first-seed`` up and wrap
+around below the validation seeds (900, ``ge.config``), so no training episode sees a validation or
+held-out (>= 1000) seed; with ``--n-envs`` copies, copy ``i`` plays every ``n``-th seed from
+``first + i``.
 
 The run folder receives ``model.zip`` (SB3), ``vecnormalize.pkl`` and ``ppo.json`` (config,
 hyperparameters, env steps, wall time, versions, a training curve). Same ``--seed``, same
@@ -52,9 +52,10 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 import bt
 import recon_env
-from ge.config import FAMILY, EvaluationSection, load_config
-from ge.rollout import RolloutFitness
+from ge.config import EvaluationSection, load_config
+from ge.fitnesses.recon import RolloutFitness, settings
 from recon_env.mission import MissionRecord
+from recon_env.variants import FAMILY
 
 VALIDATION_SEED = EvaluationSection.validation_seed  # training seeds stay below it
 MODEL, NORMALISER, META = "model.zip", "vecnormalize.pkl", "ppo.json"
@@ -238,7 +239,7 @@ def ge_steps(config: Path, out: Path) -> dict[str, Any]:
     from ge.run import run_evolution
 
     cfg = load_config(config).with_overrides(out=str(out), workers=1)
-    fitness = StepCounter.from_section(cfg.fitness)
+    fitness = StepCounter.from_settings(settings(cfg))
     start = time.perf_counter()
     result = run_evolution(cfg, fitness=fitness, progress=False)
     wall = time.perf_counter() - start

@@ -42,6 +42,7 @@ import bt  # noqa: E402
 import recon_env  # noqa: E402
 from baselines import load_tree  # noqa: E402
 from baselines.compare import compare, load_entry, scenario_list, to_markdown  # noqa: E402
+from recon_env.variants import FAMILY  # noqa: E402
 
 
 class ExperimentError(ValueError):
@@ -125,9 +126,10 @@ def run_dirs(exp: Experiment, reuse: bool, workers: int | None) -> list[Path]:
 
 def training_scenario(exp: Experiment) -> str:
     """The scenario GE trains on (the first listed; a variant family names its scenario)."""
-    from ge.config import FAMILY, load_config
+    from ge.config import load_config
+    from ge.fitnesses.recon import settings
 
-    scenarios = load_config(exp.ge_config).fitness.scenarios
+    scenarios = settings(load_config(exp.ge_config)).scenarios
     return scenarios[0].removesuffix(FAMILY)
 
 

@@ -21,10 +21,10 @@ from ge.config import load_config
 from ge.evaluation import Executor, SerialExecutor, Task
 from ge.executors.pool import PoolExecutor
 from ge.executors.ray_executor import RayExecutor
+from ge.fitnesses.recon import RolloutFitness
 from ge.grammar import load_grammar
 from ge.initialisation import Initialiser
 from ge.mapper import Mapper
-from ge.rollout import RolloutFitness
 
 
 def generation(population: int, episodes: int) -> list[Task]:

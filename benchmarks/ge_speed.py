@@ -117,7 +117,7 @@ def overhead(generations: int) -> None:
 
 
 def speedup(population: int, episodes: int, repeats: int) -> None:
-    from ge.rollout import RolloutFitness
+    from ge.fitnesses.recon import RolloutFitness
 
     grammar = load_grammar("recon")
     mapper = Mapper(grammar, max_depth=20)

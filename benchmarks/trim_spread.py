@@ -15,7 +15,7 @@ import time
 import bt
 from baselines.compare import load_entry
 from ge.executors.pool import PoolExecutor
-from ge.rollout import RolloutFitness
+from ge.fitnesses.recon import RolloutFitness
 
 
 def main() -> None:

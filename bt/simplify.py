@@ -31,7 +31,7 @@ behaves exactly as the original; elsewhere it may not (that is its point).
 
 ``reductions`` lists the trees one edit smaller (a node replaced by one of its children, or one
 child of a sequence or fallback dropped). They may behave differently: a caller that can score
-trees (``ge.rollout``'s trim) keeps those that score no worse.
+trees (the GE recon fitness's trim) keeps those that score no worse.
 """
 
 from __future__ import annotations

@@ -1,15 +1,16 @@
 """ge: grammatical evolution (grammar, mapping, initialisation, operators, selection, engine).
 
 The core knows nothing of trees or envs: a fitness is any callable
-``(phenotype, seeds) -> Fitness | float``. ``ge.rollout.RolloutFitness`` is the one bridge to
-``bt`` and the recon env. Quick start::
+``(phenotype, seeds) -> Fitness | float``. The fitness plugins (``ge.fitnesses``, found through
+:mod:`ge.plugins` by the config's ``[fitness] kind``) are the bridge to ``bt`` and the envs.
+Quick start::
 
     python -m ge evolve --config ge/configs/quickstart.toml
 
 In Python::
 
     from ge import Evolution, load_config
-    from ge.santafe import SantaFeFitness
+    from ge.fitnesses.santafe import SantaFeFitness
     state = Evolution(load_config("santafe"), SantaFeFitness()).run()
     print(state.best.phenotype, state.best.fitness.value)
 """

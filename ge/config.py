@@ -1,13 +1,14 @@
 """Run configuration: a TOML file validated into dataclasses (``tomllib``, no global params).
 
-Tables and their keys are the dataclasses below; every key is optional except
-``[grammar] file``. The control parameters of the thesis map as: population size
-``run.population``, generations ``run.generations``, crossover probability
+Tables and their keys are the dataclasses below; every key is optional except ``[grammar] file``
+and ``[fitness] kind``. ``[fitness]`` names a fitness plugin (see :mod:`ge.plugins`) and holds that
+plugin's own settings, which the plugin validates. The control parameters of the thesis map as:
+population size ``run.population``, generations ``run.generations``, crossover probability
 ``variation.crossover_prob``, mutation probability ``variation.mutation_prob`` (per codon for
 ``int_flip``, per individual for ``subtree``), tournament size ``selection.tournament_size``,
 elitism ``selection.elitism``, genome length ``init.genome_length`` (random init), PTC2 sizes
-``init.min_size``/``init.max_size``, wraps ``grammar.wraps``, max depth ``grammar.max_depth``,
-and the seed ``run.seed``. Unknown tables or keys, wrong types and out-of-range values raise
+``init.min_size``/``init.max_size``, wraps ``grammar.wraps``, max depth ``grammar.max_depth``, and
+the seed ``run.seed``. Unknown tables or keys, wrong types and out-of-range values raise
 :class:`~ge.errors.ConfigError` naming the file and the key.
 """
 
@@ -24,9 +25,6 @@ from ge.errors import ConfigError
 from ge.initialisation import METHODS, InitSpec
 from ge.operators import CROSSOVERS, MUTATIONS
 from ge.selection import TIE_BREAKS
-
-HELDOUT_SEED = 1000  # recon_env.variants' convention: variants from this seed up are held out
-FAMILY = "~*"  # a scenario name ending so stands for its variant family (seed k: variant k)
 
 PACKAGE_DIR = Path(__file__).parent
 
@@ -94,9 +92,8 @@ class EvaluationSection:
     generation and the ``validation_top`` best of the last population are evaluated on seeds
     ``validation_seed + k``; the best of them on those seeds is the run's result (a rotating,
     noisy training fitness is a poor judge of the final pick). ``validation_rule = "one_se"``
-    takes the simplest candidate within one standard error of that best instead;
-    ``validation_flight_model`` flies the validation episodes on another flight model (e.g.
-    ``"jsbsim"`` after kinematic training: the pick must transfer).
+    takes the simplest candidate within one standard error of that best instead. A fitness
+    may validate with a version of its own (recon: another flight model, see its plugin).
     """
 
     episodes: int = 0
@@ -105,12 +102,12 @@ class EvaluationSection:
     cache: bool = True
     retries: int = 2  # re-runs of a task whose worker died, before it is scored worst
     episode_time_limit: float = 0.0  # s of wall time per episode, then scored worst; 0: none
-    refine_top: int = 0  # multi-fidelity: re-evaluate the best k per generation (rollout only)
+    refine_top: int = 0  # multi-fidelity: re-evaluate the best k per generation (with the
+    # fitness's refined version; a plugin that has none refuses refine_top > 0)
     validation_episodes: int = 0
     validation_seed: int = 900
     validation_top: int = 10
     validation_rule: str = "best"  # or "one_se": the simplest within one standard error
-    validation_flight_model: str = ""  # rollout only; empty: the training flight model
 
     def last_seed(self, generations: int) -> int:
         """The highest seed a run of ``generations`` generations trains on."""
@@ -127,31 +124,14 @@ class EvaluationSection:
 
 
 @dataclass(frozen=True)
-class SantaFeSection:
-    """``[fitness] kind = "santafe"``: the artificial ant."""
+class FitnessSection:
+    """``[fitness]``: ``kind`` names the fitness plugin (:mod:`ge.plugins`); every other key is
+    that plugin's, validated by it. ``base`` is the config file's folder, against which the
+    plugin resolves relative paths."""
 
-    kind: str = "santafe"
-    trail: str = ""  # empty: the shipped ge/data/santafe_trail.txt
-    steps: int = 615
-
-
-@dataclass(frozen=True)
-class RolloutSection:
-    """``[fitness] kind = "rollout"``: BT rollouts on a Gymnasium env (see :mod:`ge.rollout`)."""
-
-    kind: str = "rollout"
-    env_id: str = "Recon-v0"
-    scenarios: tuple[str, ...] = ("scenario1",)  # "NAME~*": seed k plays variant k of NAME
-    flight_model: str = "kinematic"
-    max_steps: int = 0  # 0: the env's own limit
-    env_kwargs: dict[str, Any] = field(default_factory=dict)
-    refine_flight_model: str = "jsbsim"  # flight model of [evaluation] refine_top
-    team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
-    others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
-    trim: bool = True  # the final tree: drop nodes while it scores no worse (ge.rollout)
-
-
-FITNESS_KINDS: dict[str, type] = {"santafe": SantaFeSection, "rollout": RolloutSection}
+    kind: str
+    settings: dict[str, Any] = field(default_factory=dict)
+    base: str = ""
 
 
 @dataclass(frozen=True)
@@ -159,7 +139,7 @@ class RunConfig:
     """A whole run configuration; ``path`` is the file it came from (for messages)."""
 
     grammar: GrammarSection
-    fitness: SantaFeSection | RolloutSection = field(default_factory=SantaFeSection)
+    fitness: FitnessSection
     run: RunSection = field(default_factory=RunSection)
     init: InitSpec = field(default_factory=InitSpec)
     variation: VariationSection = field(default_factory=VariationSection)
@@ -207,7 +187,9 @@ def _coerce(value: Any, kind: Any, where: str) -> Any:
     return value
 
 
-def _build(cls: type, table: Any, path: str, section: str) -> Any:
+def build_section(cls: type, table: Any, path: str, section: str) -> Any:
+    """The dataclass ``cls`` from a TOML table: unknown keys and wrong types are a
+    ConfigError naming ``path``, ``[section]`` and the key (plugins build their settings so)."""
     if not isinstance(table, dict):
         raise ConfigError(f"{path}: [{section}] must be a table")
     hints = typing.get_type_hints(cls)
@@ -221,96 +203,72 @@ def _build(cls: type, table: Any, path: str, section: str) -> Any:
     return cls(**kwargs)
 
 
-def _check(ok: bool, path: str, key: str, expected: str, value: Any) -> None:
+def check(ok: bool, path: str, key: str, expected: str, value: Any) -> None:
+    """Raise ``ConfigError("PATH: KEY must be EXPECTED, got VALUE")`` unless ``ok``."""
     if not ok:
         raise ConfigError(f"{path}: {key} must be {expected}, got {value!r}")
 
 
-def _one_of(path: str, key: str, value: str, options: tuple[str, ...]) -> None:
-    _check(value in options, path, key, f"one of {list(options)}", value)
+def one_of(path: str, key: str, value: str, options: tuple[str, ...]) -> None:
+    """Raise a ConfigError unless ``value`` is one of ``options``."""
+    check(value in options, path, key, f"one of {list(options)}", value)
 
 
 def validate(cfg: RunConfig) -> RunConfig:
     """Range and choice checks across sections; returns ``cfg`` or raises ConfigError."""
     p = cfg.path
     r, g, i, v, s, e = cfg.run, cfg.grammar, cfg.init, cfg.variation, cfg.selection, cfg.evaluation
-    _check(r.population >= 2, p, "[run] population", ">= 2", r.population)
-    _check(r.generations >= 0, p, "[run] generations", ">= 0", r.generations)
-    _check(r.workers >= 0, p, "[run] workers", ">= 0", r.workers)
-    _one_of(p, "[run] executor", r.executor, ("process", "serial", "ray"))
-    _check(r.checkpoint_every >= 0, p, "[run] checkpoint_every", ">= 0", r.checkpoint_every)
-    _check(bool(g.file), p, "[grammar] file", "a .bnf path or grammar name", g.file)
-    _check(g.wraps >= 0, p, "[grammar] wraps", ">= 0", g.wraps)
-    _check(g.max_depth >= 1, p, "[grammar] max_depth", ">= 1", g.max_depth)
-    _check(g.codon_size >= 2, p, "[grammar] codon_size", ">= 2", g.codon_size)
-    _one_of(p, "[init] method", i.method, METHODS)
-    _check(0 <= i.tail_ratio, p, "[init] tail_ratio", ">= 0", i.tail_ratio)
-    _check(i.max_depth <= g.max_depth, p, "[init] max_depth", f"<= [grammar] max_depth "
+    check(r.population >= 2, p, "[run] population", ">= 2", r.population)
+    check(r.generations >= 0, p, "[run] generations", ">= 0", r.generations)
+    check(r.workers >= 0, p, "[run] workers", ">= 0", r.workers)
+    one_of(p, "[run] executor", r.executor, ("process", "serial", "ray"))
+    check(r.checkpoint_every >= 0, p, "[run] checkpoint_every", ">= 0", r.checkpoint_every)
+    check(bool(g.file), p, "[grammar] file", "a .bnf path or grammar name", g.file)
+    check(g.wraps >= 0, p, "[grammar] wraps", ">= 0", g.wraps)
+    check(g.max_depth >= 1, p, "[grammar] max_depth", ">= 1", g.max_depth)
+    check(g.codon_size >= 2, p, "[grammar] codon_size", ">= 2", g.codon_size)
+    one_of(p, "[init] method", i.method, METHODS)
+    check(0 <= i.tail_ratio, p, "[init] tail_ratio", ">= 0", i.tail_ratio)
+    check(i.max_depth <= g.max_depth, p, "[init] max_depth", f"<= [grammar] max_depth "
            f"({g.max_depth})", i.max_depth)
-    _one_of(p, "[variation] crossover", v.crossover, CROSSOVERS)
-    _one_of(p, "[variation] mutation", v.mutation, MUTATIONS)
+    one_of(p, "[variation] crossover", v.crossover, CROSSOVERS)
+    one_of(p, "[variation] mutation", v.mutation, MUTATIONS)
     for key in ("crossover_prob", "mutation_prob"):
         value = getattr(v, key)
-        _check(0.0 <= value <= 1.0, p, f"[variation] {key}", "in [0, 1]", value)
-    _check(v.crossover_points >= 1, p, "[variation] crossover_points", ">= 1", v.crossover_points)
-    _check(v.max_retries >= 0, p, "[variation] max_retries", ">= 0", v.max_retries)
-    _one_of(p, "[selection] method", s.method, ("tournament", "roulette", "lexicase"))
-    _one_of(p, "[selection] replacement", s.replacement, ("generational", "steady_state"))
-    _check(s.tournament_size >= 1, p, "[selection] tournament_size", ">= 1", s.tournament_size)
-    _check(0.0 < s.tournament_prob <= 1.0, p, "[selection] tournament_prob", "in (0, 1]",
+        check(0.0 <= value <= 1.0, p, f"[variation] {key}", "in [0, 1]", value)
+    check(v.crossover_points >= 1, p, "[variation] crossover_points", ">= 1", v.crossover_points)
+    check(v.max_retries >= 0, p, "[variation] max_retries", ">= 0", v.max_retries)
+    one_of(p, "[selection] method", s.method, ("tournament", "roulette", "lexicase"))
+    one_of(p, "[selection] replacement", s.replacement, ("generational", "steady_state"))
+    check(s.tournament_size >= 1, p, "[selection] tournament_size", ">= 1", s.tournament_size)
+    check(0.0 < s.tournament_prob <= 1.0, p, "[selection] tournament_prob", "in (0, 1]",
            s.tournament_prob)
-    _check(0 <= s.elitism < r.population, p, "[selection] elitism",
+    check(0 <= s.elitism < r.population, p, "[selection] elitism",
            f"in [0, population={r.population})", s.elitism)
     for name in s.tie_break:
-        _one_of(p, "[selection] tie_break entry", name, TIE_BREAKS)
-    _check(e.episodes >= 0, p, "[evaluation] episodes", ">= 0", e.episodes)
-    _check(e.retries >= 0, p, "[evaluation] retries", ">= 0", e.retries)
-    _check(e.episode_time_limit >= 0, p, "[evaluation] episode_time_limit", ">= 0 s",
+        one_of(p, "[selection] tie_break entry", name, TIE_BREAKS)
+    check(e.episodes >= 0, p, "[evaluation] episodes", ">= 0", e.episodes)
+    check(e.retries >= 0, p, "[evaluation] retries", ">= 0", e.retries)
+    check(e.episode_time_limit >= 0, p, "[evaluation] episode_time_limit", ">= 0 s",
            e.episode_time_limit)
-    _check(0 <= e.refine_top <= r.population, p, "[evaluation] refine_top",
+    check(0 <= e.refine_top <= r.population, p, "[evaluation] refine_top",
            f"in [0, population={r.population}]", e.refine_top)
-    f = cfg.fitness
-    _check(not isinstance(f, RolloutSection) or not f.team_prefix or ":" in f.env_id, p,
-           "[fitness] env_id", '"module:function" of a parallel env when team_prefix is set',
-           getattr(f, "env_id", None))
-    _check(e.refine_top == 0 or isinstance(cfg.fitness, RolloutSection), p,
-           "[evaluation] refine_top", "0 unless [fitness] kind = \"rollout\"", e.refine_top)
-    _check(e.refine_top == 0 or s.replacement == "generational", p, "[evaluation] refine_top",
+    check(e.refine_top == 0 or s.replacement == "generational", p, "[evaluation] refine_top",
            "0 with steady-state replacement", e.refine_top)
-    if isinstance(cfg.fitness, RolloutSection):
-        _check(e.episodes >= 1, p, "[evaluation] episodes", ">= 1 for a rollout fitness",
-               e.episodes)
-        _check(bool(cfg.fitness.scenarios), p, "[fitness] scenarios", "a non-empty list",
-               list(cfg.fitness.scenarios))
-        _check_variant_seeds(cfg)
-    _check(e.validation_episodes >= 0, p, "[evaluation] validation_episodes", ">= 0",
+    last = e.last_seed(cfg.run.generations)
+    if e.validation_episodes:
+        check(last < e.validation_seed, p, "[evaluation] validation_seed",
+              f"above the last training seed ({last})", e.validation_seed)
+    check(e.validation_episodes >= 0, p, "[evaluation] validation_episodes", ">= 0",
            e.validation_episodes)
-    _check(e.validation_top >= 1, p, "[evaluation] validation_top", ">= 1", e.validation_top)
-    _one_of(p, "[evaluation] validation_rule", e.validation_rule, ("best", "one_se"))
-    _check(not e.validation_flight_model or isinstance(cfg.fitness, RolloutSection), p,
-           "[evaluation] validation_flight_model", 'empty unless [fitness] kind = "rollout"',
-           e.validation_flight_model)
+    check(e.validation_top >= 1, p, "[evaluation] validation_top", ">= 1", e.validation_top)
+    one_of(p, "[evaluation] validation_rule", e.validation_rule, ("best", "one_se"))
     return cfg
 
 
-def _check_variant_seeds(cfg: RunConfig) -> None:
-    """Training seeds stay below the validation seeds, and variant seeds below the held-out
-    range (:data:`HELDOUT_SEED`), so nothing evaluated later was trained on."""
-    p, e = cfg.path, cfg.evaluation
-    last = e.last_seed(cfg.run.generations)
-    if e.validation_episodes:
-        _check(last < e.validation_seed, p, "[evaluation] validation_seed",
-               f"above the last training seed ({last})", e.validation_seed)
-    if any(s.endswith(FAMILY) for s in cfg.fitness.scenarios):
-        top = e.validation_seed + e.validation_episodes - 1 if e.validation_episodes else last
-        _check(top < HELDOUT_SEED, p, "[evaluation] seeds",
-               f"below {HELDOUT_SEED} with a variant family in [fitness] scenarios (held-out "
-               f"variants start there); "
-               f"the highest seed used is", top)
-
-
-def _resolve(path: str, base: Path, package_folder: str, suffix: str) -> str:
-    """Config paths are relative to the config file; a bare name means package data."""
+def resolve_path(path: str, base: Path, package_folder: str, suffix: str) -> str:
+    """Config paths are relative to the config file; a bare name means package data (in
+    ``ge/<package_folder>``)."""
     if not path:
         return path
     candidate = Path(path)
@@ -333,21 +291,34 @@ def parse_config(
             raise ConfigError(
                 f"{path}: unknown table [{name}]; expected {sorted([*SECTIONS, 'fitness'])}"
             )
-    parts = {name: _build(cls, data.get(name, {}), path, name) for name, cls in SECTIONS.items()}
-    fit = data.get("fitness", {"kind": "santafe"})
-    kind = fit.get("kind", "santafe") if isinstance(fit, dict) else None
-    if kind not in FITNESS_KINDS:
-        raise ConfigError(
-            f"{path}: [fitness] kind must be one of {sorted(FITNESS_KINDS)}, got {kind!r}"
-        )
-    fitness = _build(FITNESS_KINDS[kind], fit, path, "fitness")
+    parts = {name: build_section(cls, data.get(name, {}), path, name)
+             for name, cls in SECTIONS.items()}
+    fitness = _fitness_section(data, path, base)
     grammar = parts["grammar"]
     parts["grammar"] = dataclasses.replace(
-        grammar, file=_resolve(grammar.file, base, "grammars", ".bnf")
+        grammar, file=resolve_path(grammar.file, base, "grammars", ".bnf")
     )
-    if isinstance(fitness, SantaFeSection) and fitness.trail:
-        fitness = dataclasses.replace(fitness, trail=_resolve(fitness.trail, base, "data", ".txt"))
-    return validate(RunConfig(fitness=fitness, path=path, **parts))
+    cfg = validate(RunConfig(fitness=fitness, path=path, **parts))
+    from ge.plugins import check_fitness  # the registry; it imports no plugin until asked
+
+    check_fitness(cfg)
+    return cfg
+
+
+def _fitness_section(data: dict[str, Any], path: str, base: Path) -> FitnessSection:
+    if "fitness" not in data:
+        raise ConfigError(f"{path}: missing table [fitness]: it names the fitness plugin "
+                          f"(kind = \"rollout\", \"santafe\", \"gym\" or \"module:function\") "
+                          f"and holds its settings")
+    table = data["fitness"]
+    if not isinstance(table, dict):
+        raise ConfigError(f"{path}: [fitness] must be a table")
+    kind = table.get("kind")
+    if not isinstance(kind, str) or not kind:
+        raise ConfigError(f"{path}: [fitness] kind must be a plugin name or \"module:function\", "
+                          f"got {kind!r}")
+    settings = {k: v for k, v in table.items() if k != "kind"}
+    return FitnessSection(kind, settings, str(base))
 
 
 def set_option(data: dict[str, Any], assignment: str, source: str = "--set") -> None:

@@ -29,8 +29,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from ge.config import RolloutSection, load_config
+from ge.config import load_config
 from ge.errors import GEError
+from ge.fitnesses.recon import RolloutFitness, is_recon, settings
 from ge.run import reuse_run, run_evolution
 
 
@@ -41,9 +42,10 @@ def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str 
     cfg = load_config(config, assignments).with_overrides(
         seed=seed, out=out, workers=1, progress=False)
     if scenario is not None:
-        if not isinstance(cfg.fitness, RolloutSection):
+        if not is_recon(cfg):
             raise GEError(f"{config}: --scenarios needs a rollout fitness")
-        cfg = replace(cfg, fitness=replace(cfg.fitness, scenarios=(scenario,)))
+        cfg = replace(cfg, fitness=replace(cfg.fitness, settings={**cfg.fitness.settings,
+                                                                  "scenarios": [scenario]}))
     folder = Path(out)
     if reuse and (folder / "summary.json").is_file():
         summary = reuse_run(cfg)
@@ -55,10 +57,8 @@ def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str 
     extra, tree = summary["best_extra"], summary.get("tree", {})
     flown = tree.get("trimmed") or tree.get("pruned") or summary["best_phenotype"]
     unseen = flown_complexity = None
-    if isinstance(cfg.fitness, RolloutSection) and test_seeds and flown is not None:
-        from ge.rollout import RolloutFitness
-
-        check = RolloutFitness.from_section(cfg.fitness)(flown, tuple(test_seeds))
+    if is_recon(cfg) and test_seeds and flown is not None:
+        check = RolloutFitness.from_settings(settings(cfg))(flown, tuple(test_seeds))
         unseen, flown_complexity = check.extra["success_rate"], check.extra["complexity"]
     return {
         "scenario": scenario or "-",

@@ -29,12 +29,12 @@ from pathlib import Path
 import numpy as np
 
 from ge.checkpoint import latest_checkpoint
-from ge.config import RolloutSection
 from ge.engine import final_order
 from ge.errors import GEError
 from ge.executors import build_executor
 from ge.fitness import Fitness
-from ge.run import build_fitness
+from ge.fitnesses.recon import is_recon
+from ge.plugins import build_fitness
 
 MAX_GROUPS = 20_000  # more k-run groups than this are sampled (seeded), not enumerated
 
@@ -71,7 +71,7 @@ def fly_candidates(run: str | Path, seeds: tuple[int, ...], workers: int) -> Can
     if not listed:
         raise GEError(f"{summary_file}: no validation candidates (the run had no validation)")
     cfg = latest_checkpoint(run).config.with_overrides(workers=workers)
-    if not isinstance(cfg.fitness, RolloutSection):
+    if not is_recon(cfg):
         raise GEError(f"{run}: only rollout runs fly episodes to judge")
     fitness = build_fitness(cfg)
     executor = build_executor(cfg, fitness)

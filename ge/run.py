@@ -29,20 +29,14 @@ from ge.checkpoint import (
     save_checkpoint,
     write_atomically,
 )
-from ge.config import (
-    EvaluationSection,
-    RolloutSection,
-    RunConfig,
-    RunSection,
-    SantaFeSection,
-    load_config,
-)
+from ge.config import EvaluationSection, RunConfig, RunSection, load_config
 from ge.engine import Evolution, Individual, RunState
+from ge.errors import ConfigError
 from ge.evaluation import Executor
 from ge.executors import build_executor
 from ge.fitness import FitnessFunction
 from ge.plot import plot_history
-from ge.santafe import SantaFeFitness
+from ge.plugins import build_fitness
 from ge.stats import RunLog
 
 
@@ -57,40 +51,24 @@ class RunResult:
     plot: Path
 
 
-def build_fitness(cfg: RunConfig) -> FitnessFunction:
-    """The fitness function the config's ``[fitness]`` table describes."""
-    if isinstance(cfg.fitness, SantaFeSection):
-        return SantaFeFitness(cfg.fitness.trail, cfg.fitness.steps)
-    from ge.rollout import RolloutFitness  # the one bridge to bt and the env
-
-    return RolloutFitness.from_section(cfg.fitness)
-
-
-def _on_flight_model(cfg: RunConfig, flight_model: str) -> FitnessFunction:
-    other = dataclasses.replace(cfg.fitness, flight_model=flight_model)
-    return build_fitness(dataclasses.replace(cfg, fitness=other))
-
-
-def build_refine_fitness(cfg: RunConfig) -> FitnessFunction | None:
-    """Multi-fidelity: the rollout fitness on ``refine_flight_model`` (None if not asked)."""
-    if cfg.evaluation.refine_top == 0 or not isinstance(cfg.fitness, RolloutSection):
+def build_refine_fitness(cfg: RunConfig, fitness: FitnessFunction) -> FitnessFunction | None:
+    """Multi-fidelity: the fitness's refined version for ``refine_top`` (None if not asked)."""
+    if cfg.evaluation.refine_top == 0:
         return None
-    return _on_flight_model(cfg, cfg.fitness.refine_flight_model)
+    refined = getattr(fitness, "refined", None)
+    if refined is None:
+        raise ConfigError(f"{cfg.path}: [evaluation] refine_top must be 0: the "
+                          f"{cfg.fitness.kind!r} fitness has no refined version")
+    return refined()
 
 
-def build_validation_fitness(cfg: RunConfig) -> FitnessFunction | None:
-    """The rollout fitness on ``validation_flight_model`` (None: validate with the training
-    fitness)."""
-    e = cfg.evaluation
-    if not (e.validation_flight_model and e.validation_episodes):
+def build_validation_fitness(cfg: RunConfig, fitness: FitnessFunction) -> FitnessFunction | None:
+    """The version of the fitness the final pick is validated with (None: the fitness
+    itself)."""
+    validating = getattr(fitness, "validating", None)
+    if not cfg.evaluation.validation_episodes or validating is None:
         return None
-    return _on_flight_model(cfg, e.validation_flight_model)
-
-
-def _fidelities(cfg: RunConfig) -> tuple[str, str]:
-    f = cfg.fitness
-    return (f.flight_model, f.refine_flight_model) if isinstance(f, RolloutSection) else (
-        "screen", "refine")
+    return validating()
 
 
 def run_evolution(
@@ -109,7 +87,7 @@ def run_evolution(
     fitness = fitness or build_fitness(cfg)
     own_executor = executor is None
     executor = executor or build_executor(cfg, fitness)
-    refine_fitness = build_refine_fitness(cfg)
+    refine_fitness = build_refine_fitness(cfg, fitness)
     refiner = build_executor(cfg, refine_fitness) if refine_fitness is not None else None
     out = Path(cfg.run.out)
     log = RunLog(out)
@@ -119,7 +97,8 @@ def run_evolution(
     bar = tqdm(total=cfg.run.generations + 1, desc="generations", unit="gen", disable=not show)
     try:
         evolution = Evolution(cfg, fitness, executor, measure=getattr(fitness, "measure", None),
-                              refiner=refiner, fidelities=_fidelities(cfg))
+                              refiner=refiner,
+                              fidelities=getattr(fitness, "fidelities", ("screen", "refine")))
         if resume is not None:
             evolution.state = resume.state
             log.append(resume.state.history[:resume.state.logged])
@@ -136,7 +115,7 @@ def run_evolution(
 
         state = evolution.run(on_generation)
         checkpoints.flush()
-        validation_fitness = build_validation_fitness(cfg)
+        validation_fitness = build_validation_fitness(cfg, fitness)
         if validation_fitness is None:
             validated = evolution.validate()
         else:
@@ -162,10 +141,6 @@ def run_evolution(
     return RunResult(state, best, summary, out, plot)
 
 
-def _model_note(flight_model: str) -> str:
-    return f" ({flight_model})" if flight_model else ""
-
-
 def _short(x: float | None) -> str:
     return "-" if x is None else f"{x:.4g}"
 
@@ -189,7 +164,7 @@ def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction,
         "requests": sum(h["requests"] for h in history),
         "wall_time": sum(h["wall_time"] for h in history),
         "selected_on": (f"validation seeds {seeds[0]}-{seeds[-1]}"
-                        f"{_model_note(cfg.evaluation.validation_flight_model)}"
+                        f"{getattr(fitness, 'validation_note', '')}"
                         if validated else "training"),
     }
     if validated:
@@ -221,10 +196,11 @@ def describe_run(out: str | Path, trim: bool = True) -> dict[str, Any]:
         cfg = latest_checkpoint(out).config
     except CheckpointError:
         cfg = load_config(summary["config"])
-    if not isinstance(cfg.fitness, RolloutSection) or summary["best_phenotype"] is None:
-        raise ValueError(f"{summary_file}: only a rollout run with a best tree can be described")
-    fitness = build_fitness(dataclasses.replace(
-        cfg, fitness=dataclasses.replace(cfg.fitness, trim=trim)))
+    fitness = build_fitness(cfg)
+    if not hasattr(fitness, "with_trim") or summary["best_phenotype"] is None:
+        raise ValueError(f"{summary_file}: only a run with a best tree whose fitness describes "
+                         "trees (the recon rollout fitness) can be described")
+    fitness = fitness.with_trim(trim)
     seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(summary["generations"])
     executor = build_executor(cfg, fitness)
     try:
@@ -236,8 +212,8 @@ def describe_run(out: str | Path, trim: bool = True) -> dict[str, Any]:
     return summary
 
 
-_PICK_KEYS = ("validation_episodes", "validation_seed", "validation_top", "validation_rule",
-              "validation_flight_model")  # [evaluation] keys that only change the final pick
+_PICK_KEYS = ("validation_episodes", "validation_seed", "validation_top",
+              "validation_rule")  # [evaluation] keys that only change the final pick
 _PLUMBING = ("out", "workers", "progress", "executor", "ray_address", "checkpoint_every")
 
 

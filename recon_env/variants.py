@@ -19,6 +19,9 @@ import math
 import numpy as np
 
 from recon_env.scenario import GroundThreat, KillModel, Scenario
+from recon_env.seeds import VARIANT_HELDOUT
+
+FAMILY = "~*"  # "NAME~*" names the family of NAME's variants (a fitness plays variant k on seed k)
 
 
 def _offset(rng: np.random.Generator, lo: float, hi: float) -> tuple[float, float]:
@@ -62,6 +65,7 @@ def scenario_variant(base: Scenario, seed: int) -> Scenario:
                                source=f"{base.source} (variant {seed})")
 
 
-def heldout_variants(base: Scenario, count: int, first_seed: int = 1000) -> list[Scenario]:
+def heldout_variants(base: Scenario, count: int,
+                     first_seed: int = VARIANT_HELDOUT.start) -> list[Scenario]:
     """``count`` held-out variants of ``base`` with seeds ``first_seed``, ``first_seed + 1``..."""
     return [scenario_variant(base, first_seed + k) for k in range(count)]

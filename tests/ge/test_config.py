@@ -39,6 +39,8 @@ mutation_prob = 0.02
 [selection]
 tournament_size = 5
 elitism = 4
+[fitness]
+kind = "santafe"
 """
     path = tmp_path / "c.toml"
     path.write_text(text)
@@ -63,7 +65,15 @@ elitism = 4
         ({"variation": {"crossover": "two_point"}}, "[variation] crossover must be one of"),
         ({"selection": {"elitism": 100}}, "[selection] elitism must be in [0, population=100)"),
         ({"selection": {"tie_break": ["size"]}}, "[selection] tie_break entry must be one of"),
-        ({"fitness": {"kind": "chess"}}, "[fitness] kind must be one of"),
+        ({"fitness": {"kind": "chess"}}, "c.toml: [fitness] kind: unknown fitness kind 'chess'"),
+        ({"fitness": {"kind": "nosuch.module:make"}}, "[fitness] kind: cannot load"),
+        ({"fitness": {"kind": 3}}, "[fitness] kind must be a plugin name"),
+        ({"fitness": {"kind": "rollout", "scenarios": ["scenario9"]}, "evaluation": {
+            "episodes": 1}}, "c.toml: [fitness] scenarios: scenario9: no such scenario file"),
+        ({"fitness": {"kind": "rollout", "flight_model": "glider"}, "evaluation": {
+            "episodes": 1}}, "[fitness] flight_model must be one of"),
+        ({"fitness": {"kind": "rollout"}}, "[evaluation] episodes must be >= 1 for a rollout"),
+        ({"fitness": {"kind": "santafe", "steps": -5}}, "[fitness] steps must be >= 1"),
         ({"fitness": {"kind": "santafe", "moves": 3}}, "[fitness] unknown key 'moves'"),
         ({"fitness": {"kind": "rollout", "scenarios": "s1"}}, "[fitness] scenarios: expected"),
         ({"init": {"max_depth": 50}}, "[init] max_depth must be <= [grammar] max_depth (30)"),
@@ -83,9 +93,25 @@ elitism = 4
 )
 def test_bad_config_names_file_and_key(data, needle):
     data.setdefault("grammar", {}).setdefault("file", "santafe")
+    data.setdefault("fitness", {"kind": "santafe"})
     with pytest.raises(ConfigError) as info:
         parse_config(data, "c.toml")
     assert needle in str(info.value)
+
+
+def test_a_config_without_fitness_names_the_missing_table():
+    with pytest.raises(ConfigError, match=r"c.toml: missing table \[fitness\]"):
+        parse_config({"grammar": {"file": "santafe"}}, "c.toml")
+
+
+def test_a_fitness_plugin_by_import_path(tmp_path, monkeypatch):
+    (tmp_path / "myfit.py").write_text(
+        "def make(cfg):\n    return lambda phenotype, seeds: float(len(phenotype))\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    from ge.plugins import build_fitness
+
+    cfg = parse_config({"grammar": {"file": "santafe"}, "fitness": {"kind": "myfit:make"}})
+    assert build_fitness(cfg)("move", ()) == 4.0
 
 
 def test_bad_toml_and_missing_file(tmp_path):
@@ -106,7 +132,7 @@ def test_bad_toml_and_missing_file(tmp_path):
                     st.lists(st.text(max_size=3), max_size=2)),
 )
 def test_fuzzed_values_load_or_raise_config_error(section, key, value):
-    data = {"grammar": {"file": "santafe"}}
+    data = {"grammar": {"file": "santafe"}, "fitness": {"kind": "santafe"}}
     data.setdefault(section, {})[key] = value
     try:
         parse_config(data, "f.toml")

@@ -9,13 +9,14 @@ from ge.engine import Evolution
 from ge.evaluation import SerialExecutor
 from ge.executors.pool import PoolExecutor
 from ge.fitness import Fitness
-from ge.santafe import SantaFeFitness
+from ge.fitnesses.santafe import SantaFeFitness
 
 
 def config(**tables):
     data = {
         "run": {"seed": 7, "population": 40, "generations": 6, "progress": False},
         "grammar": {"file": "santafe", "max_depth": 20},
+        "fitness": {"kind": "santafe"},
         "init": {"min_size": 5, "max_size": 25, "max_depth": 8},
         "variation": {"crossover": "variable_onepoint", "mutation_prob": 0.05},
         "selection": {"elitism": 2},

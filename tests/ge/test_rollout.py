@@ -5,13 +5,13 @@ import pickle
 import pytest
 
 import bt
-import ge.rollout
+import ge.fitnesses.recon
 from ge.config import parse_config
 from ge.engine import Evolution
 from ge.evaluation import SerialExecutor, evaluate_safely
 from ge.executors.pool import PoolExecutor
 from ge.fitness import Fitness
-from ge.rollout import VARIANT_POOL, RolloutFitness
+from ge.fitnesses.recon import VARIANT_POOL, RolloutFitness
 from ge.run import run_evolution
 
 GOOD = ("reactive_fallback(reactive_sequence(target_classified, sensor_wide, report_target, "
@@ -73,7 +73,7 @@ def test_describe_simplifies_prunes_and_trims_without_losing_score(fitness):
 
 
 def test_describe_spread_over_workers_gives_what_one_process_does(monkeypatch):
-    monkeypatch.setattr(ge.rollout, "CHUNK", 1)  # a task per seed, each playing two scenarios
+    monkeypatch.setattr(ge.fitnesses.recon, "CHUNK", 1)  # a task per seed, two scenarios each
     family = RolloutFitness(scenarios=("scenario1", "scenario1~*"))
     padded = GOOD.replace("search_area)", "inverter(inverter(search_area)), climb)")
     seeds = (900, 901, 902)
@@ -179,16 +179,18 @@ def test_a_variant_run_picks_its_tree_on_validation_variants(tmp_path):
 
 def test_validation_flight_model_builds_the_same_fitness_on_that_model():
     from ge.config import ConfigError
+    from ge.plugins import build_fitness
     from ge.run import build_validation_fitness
 
-    data = {"grammar": {"file": "recon"}, "fitness": {"kind": "rollout",
-                                                       "scenarios": ["scenario2~*"]},
-            "evaluation": {"episodes": 1, "validation_episodes": 3,
-                           "validation_flight_model": "jsbsim"}}
-    validation = build_validation_fitness(parse_config(data, "v.toml"))
+    data = {"grammar": {"file": "recon"}, "fitness": {
+        "kind": "rollout", "scenarios": ["scenario2~*"], "validation_flight_model": "jsbsim"},
+            "evaluation": {"episodes": 1, "validation_episodes": 3}}
+    cfg = parse_config(data, "v.toml")
+    validation = build_validation_fitness(cfg, build_fitness(cfg))
     assert (validation.flight_model, validation.scenarios) == ("jsbsim", ("scenario2~*",))
-    data["evaluation"]["validation_flight_model"] = ""
-    assert build_validation_fitness(parse_config(data, "v.toml")) is None
-    with pytest.raises(ConfigError, match="validation_flight_model must be empty unless"):
-        parse_config({"grammar": {"file": "santafe"}, "evaluation": {
-            "validation_flight_model": "jsbsim"}}, "ant.toml")
+    data["fitness"]["validation_flight_model"] = ""
+    cfg = parse_config(data, "v.toml")
+    assert build_validation_fitness(cfg, build_fitness(cfg)) is None
+    with pytest.raises(ConfigError, match="unknown key 'validation_flight_model'"):
+        parse_config({"grammar": {"file": "santafe"}, "fitness": {"kind": "santafe"},
+                      "evaluation": {"validation_flight_model": "jsbsim"}}, "ant.toml")

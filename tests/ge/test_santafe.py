@@ -2,7 +2,7 @@
 
 import pytest
 
-from ge.santafe import (
+from ge.fitnesses.santafe import (
     AntProgramError,
     SantaFeFitness,
     TrailError,

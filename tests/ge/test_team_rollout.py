@@ -6,7 +6,7 @@ import pytest
 
 from ge.config import load_config
 from ge.errors import ConfigError
-from ge.rollout import RolloutFitness, TeamRolloutFitness
+from ge.fitnesses.recon import RolloutFitness, TeamRolloutFitness, settings
 
 BASELINE_LIKE = ("reactive_fallback(reactive_sequence(near_threat_zone, avoid_threat_zone), "
                  "reactive_sequence(target_classified, report_target, return_to_base), "
@@ -15,7 +15,7 @@ BASELINE_LIKE = ("reactive_fallback(reactive_sequence(near_threat_zone, avoid_th
 
 def test_team_config_builds_a_team_fitness():
     cfg = load_config("team_scenario4")
-    fit = RolloutFitness.from_section(cfg.fitness)
+    fit = RolloutFitness.from_settings(settings(cfg))
     assert isinstance(fit, TeamRolloutFitness) and fit.scenarios == ("scenario4",)
 
 

@@ -10,7 +10,7 @@ import zlib
 from pathlib import Path
 
 from ge.fitness import Fitness
-from ge.santafe import SantaFeFitness
+from ge.fitnesses.santafe import SantaFeFitness
 
 
 class Faulty:

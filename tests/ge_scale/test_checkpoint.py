@@ -43,7 +43,8 @@ kind = "rollout"
 scenarios = ["scenario1"]
 """
 ANT = {"run": {"seed": 5, "population": 30, "generations": 4, "workers": 1, "progress": False},
-       "grammar": {"file": "santafe"}, "init": {"max_size": 20, "max_depth": 8}}
+       "grammar": {"file": "santafe"}, "init": {"max_size": 20, "max_depth": 8},
+       "fitness": {"kind": "santafe"}}
 WALL = re.compile(rb'"wall_time": [^,}]+')
 
 

@@ -9,11 +9,12 @@ from ge.config import parse_config
 from ge.engine import Evolution
 from ge.evaluation import SerialExecutor
 from ge.executors.pool import PoolExecutor
-from ge.santafe import SantaFeFitness
+from ge.fitnesses.santafe import SantaFeFitness
 
 TASKS = [(p, ()) for p in ("move", "left", "if_food_ahead(move, right)", "right move", "move")]
 TINY = {"run": {"seed": 4, "population": 24, "generations": 3},
-        "grammar": {"file": "santafe"}, "init": {"max_size": 20, "max_depth": 8}}
+        "grammar": {"file": "santafe"}, "init": {"max_size": 20, "max_depth": 8},
+        "fitness": {"kind": "santafe"}}
 
 
 @pytest.fixture(scope="module")

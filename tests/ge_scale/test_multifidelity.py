@@ -5,7 +5,7 @@ import json
 import pytest
 
 from ge.config import parse_config
-from ge.rollout import RolloutFitness
+from ge.fitnesses.recon import RolloutFitness
 from ge.run import run_evolution
 
 CONFIG = {

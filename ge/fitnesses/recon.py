@@ -1,4 +1,9 @@
-"""The one bridge from GE to behaviour trees and the env: rollout fitness.
+"""The recon fitness plugin (``[fitness] kind = "rollout"`` or ``"recon"``): BT rollouts.
+
+A plugin, outside ge's core: it may import ``bt``, ``gymnasium`` and ``recon_env``'s constants;
+the core reaches it only through :mod:`ge.plugins`. :data:`PLUGIN` owns the ``[fitness]``
+schema (:class:`ReconSettings`), its defaults and checks (scenario names, flight models, the
+seed ranges of :mod:`recon_env.seeds`), and builds a warm env before generation 0.
 
 :class:`RolloutFitness` parses a phenotype (bt text form) into a tree, binds it with
 ``bt.BTPolicy`` to the env's vocabulary (``env.unwrapped.vocabulary``) and plays one episode per
@@ -26,18 +31,23 @@ step that needs the env, so it lives here, not in bt.
 
 from __future__ import annotations
 
+import copy
 import functools
 import importlib
 import statistics
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium
 
 import bt
-from ge.config import FAMILY, RolloutSection
+from ge.config import RunConfig, build_section, check
+from ge.errors import ConfigError
 from ge.evaluation import Executor
 from ge.fitness import Fitness
+from recon_env.seeds import VARIANT_HELDOUT
+from recon_env.variants import FAMILY
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
 CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
@@ -54,6 +64,8 @@ class RolloutFitness:
         max_steps: int = 0,
         env_kwargs: dict[str, Any] | None = None,
         trim: bool = True,
+        refine_flight_model: str = "jsbsim",
+        validation_flight_model: str = "",
     ) -> None:
         if not scenarios:
             raise ValueError("RolloutFitness needs at least one scenario")
@@ -63,17 +75,50 @@ class RolloutFitness:
         self.max_steps = max_steps
         self.env_kwargs = dict(env_kwargs or {})
         self.trim = trim
+        self.refine_flight_model = refine_flight_model
+        self.validation_flight_model = validation_flight_model
         self._envs: dict[str, gymnasium.Env] = {}
 
     @classmethod
-    def from_section(cls, section: RolloutSection) -> RolloutFitness:
-        """Build from a config's ``[fitness]`` table (a team fitness when ``team_prefix``)."""
-        if section.team_prefix:
-            return TeamRolloutFitness(section.env_id, section.scenarios, section.flight_model,
-                                      section.env_kwargs, section.team_prefix,
-                                      section.others_tree, section.trim)
-        return cls(section.env_id, section.scenarios, section.flight_model, section.max_steps,
-                   section.env_kwargs, section.trim)
+    def from_settings(cls, s: ReconSettings) -> RolloutFitness:
+        """Build from a config's ``[fitness]`` settings (a team fitness when ``team_prefix``)."""
+        if s.team_prefix:
+            return TeamRolloutFitness(s.env_id, s.scenarios, s.flight_model, s.env_kwargs,
+                                      s.team_prefix, s.others_tree, s.trim,
+                                      s.refine_flight_model, s.validation_flight_model)
+        return cls(s.env_id, s.scenarios, s.flight_model, s.max_steps, s.env_kwargs, s.trim,
+                   s.refine_flight_model, s.validation_flight_model)
+
+    def on_flight_model(self, flight_model: str) -> RolloutFitness:
+        """The same fitness flown on another flight model (its envs built afresh)."""
+        other = copy.copy(self)
+        other.flight_model, other._envs = flight_model, {}
+        return other
+
+    def refined(self) -> RolloutFitness:
+        """The multi-fidelity version (``[evaluation] refine_top``): on ``refine_flight_model``."""
+        return self.on_flight_model(self.refine_flight_model)
+
+    def validating(self) -> RolloutFitness | None:
+        """The version the final pick is validated with: on ``validation_flight_model`` (None:
+        this one)."""
+        return self.on_flight_model(self.validation_flight_model) \
+            if self.validation_flight_model else None
+
+    @property
+    def fidelities(self) -> tuple[str, str]:
+        """The names of the screening and refined versions, for the log."""
+        return self.flight_model, self.refine_flight_model
+
+    @property
+    def validation_note(self) -> str:
+        return f" ({self.validation_flight_model})" if self.validation_flight_model else ""
+
+    def with_trim(self, trim: bool) -> RolloutFitness:
+        """The same fitness, trimming its described tree or not."""
+        other = copy.copy(self)
+        other.trim = trim
+        return other
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
@@ -244,8 +289,10 @@ class TeamRolloutFitness(RolloutFitness):
     def __init__(self, env_id: str = "recon_env:parallel_env",
                  scenarios: Sequence[str] = ("scenario4",), flight_model: str = "kinematic",
                  env_kwargs: dict[str, Any] | None = None, team_prefix: str = "blue",
-                 others_tree: str = "patrol", trim: bool = True) -> None:
-        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs, trim)
+                 others_tree: str = "patrol", trim: bool = True,
+                 refine_flight_model: str = "jsbsim", validation_flight_model: str = "") -> None:
+        super().__init__(env_id, scenarios, flight_model, 0, env_kwargs, trim,
+                         refine_flight_model, validation_flight_model)
         self.team_prefix, self.others_tree = team_prefix, others_tree
 
     def env(self, scenario: str) -> Any:
@@ -288,3 +335,72 @@ class TeamRolloutFitness(RolloutFitness):
                 "outcome": mission["outcome"], "steps": steps, "return": ret,
                 "tiers": dict(mission["tiers"]),
                 "target_guarded_by": mission["target_guarded_by"]}
+
+
+@dataclass(frozen=True)
+class ReconSettings:
+    """The ``[fitness]`` keys of the recon plugin (``kind = "rollout"`` or ``"recon"``)."""
+
+    env_id: str = "Recon-v0"
+    scenarios: tuple[str, ...] = ("scenario1",)  # "NAME~*": seed k plays variant k of NAME
+    flight_model: str = "kinematic"
+    max_steps: int = 0  # 0: the env's own limit
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    refine_flight_model: str = "jsbsim"  # flight model of [evaluation] refine_top
+    validation_flight_model: str = ""  # the final pick's validation; empty: flight_model
+    team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
+    others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
+    trim: bool = True  # the final tree: drop nodes while it scores no worse (describe)
+
+
+def is_recon(cfg: RunConfig) -> bool:
+    """Whether the config's fitness is this plugin."""
+    return cfg.fitness.kind in ("rollout", "recon", "ge.fitnesses.recon:PLUGIN")
+
+
+def settings(cfg: RunConfig) -> ReconSettings:
+    """The recon settings of a config's ``[fitness]`` table (ConfigError naming the key)."""
+    return build_section(ReconSettings, cfg.fitness.settings, cfg.path, "fitness")
+
+
+class ReconPlugin:
+    """Checks the ``[fitness]`` settings and builds the rollout fitness."""
+
+    def check(self, cfg: RunConfig) -> None:
+        from recon_env.flight import FLIGHT_MODELS
+        from recon_env.scenario import ScenarioError, load_scenario
+
+        s, p, e = settings(cfg), cfg.path, cfg.evaluation
+        check(bool(s.scenarios), p, "[fitness] scenarios", "a non-empty list", list(s.scenarios))
+        check(e.episodes >= 1, p, "[evaluation] episodes", ">= 1 for a rollout fitness",
+              e.episodes)
+        check(not s.team_prefix or ":" in s.env_id, p, "[fitness] env_id",
+              '"module:function" of a parallel env when team_prefix is set', s.env_id)
+        for key in ("flight_model", "refine_flight_model", "validation_flight_model"):
+            value = getattr(s, key)
+            check(value in FLIGHT_MODELS or (key == "validation_flight_model" and not value),
+                  p, f"[fitness] {key}", f"one of {list(FLIGHT_MODELS)}", value)
+        for name in s.scenarios:  # a family is checked by its member 0
+            try:
+                load_scenario(name.removesuffix(FAMILY) + "~0" if name.endswith(FAMILY) else name)
+            except ScenarioError as exc:
+                raise ConfigError(f"{p}: [fitness] scenarios: {exc}") from exc
+        if any(name.endswith(FAMILY) for name in s.scenarios):
+            last = e.last_seed(cfg.run.generations)
+            top = e.validation_seed + e.validation_episodes - 1 if e.validation_episodes else last
+            heldout = VARIANT_HELDOUT.start
+            check(top < heldout, p, "[evaluation] seeds",
+                  f"below {heldout} with a variant family in [fitness] scenarios (held-out "
+                  f"variants start there); the highest seed used is", top)
+
+    def build(self, cfg: RunConfig) -> RolloutFitness:
+        """The fitness, with the env of its first scenario built (a bad env id fails here)."""
+        fitness = RolloutFitness.from_settings(settings(cfg))
+        try:
+            fitness.vocabulary  # noqa: B018 - builds the first env
+        except gymnasium.error.Error as exc:
+            raise ConfigError(f"{cfg.path}: [fitness] env_id: {exc}") from exc
+        return fitness
+
+
+PLUGIN = ReconPlugin()

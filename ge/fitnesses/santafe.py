@@ -1,5 +1,8 @@
 """The Santa Fe artificial ant (Koza 1992): a classic GE benchmark independent of recon.
 
+A fitness plugin (``[fitness] kind = "santafe"``, keys ``trail`` and ``steps``), outside ge's
+core, which reaches it only through :mod:`ge.plugins`.
+
 The trail is a wrapping grid of '#' food, '.' empty and one 'S' start; the ant starts there
 facing east. A program is a sequence of ``left``, ``right``, ``move`` and
 ``if_food_ahead(<code>, <code>)`` (the branches may be sequences too); it is run over and over
@@ -16,10 +19,11 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ge.errors import GEError
+from ge.config import RunConfig, build_section, check, resolve_path
+from ge.errors import ConfigError, GEError
 from ge.fitness import Fitness
 
-DEFAULT_TRAIL = Path(__file__).parent / "data" / "santafe_trail.txt"
+DEFAULT_TRAIL = Path(__file__).parent.parent / "data" / "santafe_trail.txt"
 LEFT, RIGHT, MOVE, IF, JUMP = range(5)
 _TOKEN = re.compile(r"\s*(if_food_ahead|left|right|move|\(|\)|,)")
 _STEP = ((1, 0), (0, 1), (-1, 0), (0, -1))  # east, south, west, north (rows grow downwards)
@@ -213,3 +217,32 @@ class SantaFeFitness:
             "complexity": nodes,
             "depth": depth,
         })
+
+
+@dataclass(frozen=True)
+class SantaFeSettings:
+    """The ``[fitness]`` keys of ``kind = "santafe"``."""
+
+    trail: str = ""  # empty: the shipped ge/data/santafe_trail.txt; else relative to the config
+    steps: int = 615
+
+
+class SantaFePlugin:
+    def settings(self, cfg: RunConfig) -> SantaFeSettings:
+        s = build_section(SantaFeSettings, cfg.fitness.settings, cfg.path, "fitness")
+        trail = resolve_path(s.trail, Path(cfg.fitness.base or "."), "data", ".txt")
+        return SantaFeSettings(trail, s.steps)
+
+    def check(self, cfg: RunConfig) -> None:
+        s = self.settings(cfg)
+        check(s.steps >= 1, cfg.path, "[fitness] steps", ">= 1", s.steps)
+
+    def build(self, cfg: RunConfig) -> SantaFeFitness:
+        s = self.settings(cfg)
+        try:
+            return SantaFeFitness(s.trail, s.steps)
+        except TrailError as exc:
+            raise ConfigError(f"{cfg.path}: [fitness] trail: {exc}") from exc
+
+
+PLUGIN = SantaFePlugin()
