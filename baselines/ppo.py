@@ -251,12 +251,10 @@ def ge_steps(config: Path, out: Path) -> dict[str, Any]:
 def plot_curves(folders: Sequence[Path], path: Path) -> Path:
     """Training curves of run folders (mean score and success rate of the last 100 training
     episodes, stochastic actions, against env steps) in one PNG."""
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, layout="constrained")
+    fig = Figure(figsize=(7, 6), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
     for folder in folders:
         meta = read_meta(folder)
         steps = [p["env_steps"] / 1e6 for p in meta["curve"]]
@@ -273,7 +271,6 @@ def plot_curves(folders: Sequence[Path], path: Path) -> Path:
     fig.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=8, frameon=False)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 

@@ -33,16 +33,13 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402 - the backend must be chosen first
-
-import bt  # noqa: E402
-import recon_env  # noqa: E402
-from baselines import load_tree  # noqa: E402
-from baselines.compare import compare, load_entry, scenario_list, to_markdown  # noqa: E402
-from recon_env.variants import FAMILY  # noqa: E402
+import bt
+import recon_env
+from baselines import load_tree
+from baselines.compare import compare, load_entry, scenario_list, to_markdown
+from recon_env.variants import FAMILY
 
 
 class ExperimentError(ValueError):
@@ -144,7 +141,8 @@ def plot_runs(runs: Sequence[Path], path: Path, title: str) -> Path:
     histories = [read_history(r) for r in runs]
     panels = (("best_so_far", "best fitness so far"), ("success_rate", "population success rate"),
               ("complexity_best", "best tree: nodes"), ("depth_best", "best tree: depth"))
-    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 9), sharex=True)
+    fig = Figure(figsize=(7, 9))
+    axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
     for ax, (key, label) in zip(axes, panels, strict=True):
         longest = max(len(h) for h in histories)
         for h in histories:
@@ -160,7 +158,6 @@ def plot_runs(runs: Sequence[Path], path: Path, title: str) -> Path:
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 

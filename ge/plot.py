@@ -1,5 +1,5 @@
 """Per-generation plot like the thesis's figures: fitness, success rate, complexity and depth
-(PNG, Agg)."""
+(PNG). Matplotlib's object API: no pyplot, no backend switched on import."""
 
 from __future__ import annotations
 
@@ -7,10 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402 - the backend must be chosen first
+from matplotlib.figure import Figure
 
 
 def _series(history: Sequence[dict[str, Any]], key: str) -> list[float]:
@@ -31,7 +28,8 @@ def plot_history(history: Sequence[dict[str, Any]], path: str | Path, title: str
     )
     if not any(h.get("success_rate") for h in history):
         panels = tuple(p for p in panels if p[0] != "success rate")
-    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels)), sharex=True)
+    fig = Figure(figsize=(7, 2.6 * len(panels)))
+    axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
     for ax, (label, lines) in zip(axes, panels, strict=True):
         for key, name in lines:
             style = "--" if key == "best_so_far" else "-"
@@ -45,5 +43,4 @@ def plot_history(history: Sequence[dict[str, Any]], path: str | Path, title: str
     fig.tight_layout()
     out = Path(path)
     fig.savefig(out, dpi=110)
-    plt.close(fig)
     return out

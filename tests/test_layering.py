@@ -69,3 +69,15 @@ def test_the_checker_sees_imports_inside_functions(tmp_path):
         assert (2, "ge.config") in imported(src) and (3, "bt.nodes") in imported(src)
     finally:
         src.unlink()
+
+
+def test_importing_the_packages_changes_no_plotting_state():
+    import subprocess
+    import sys
+
+    code = ("import sys, matplotlib\nbefore = matplotlib.get_backend()\n"
+            "import ge, ge.run, ge.plot, ge.cli, bt, baselines.report, baselines.compare\n"
+            "print('matplotlib.pyplot' in sys.modules, matplotlib.get_backend() == before)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.split() == ["False", "True"]
