@@ -75,9 +75,12 @@ def test_importing_the_packages_changes_no_plotting_state():
     import subprocess
     import sys
 
-    code = ("import sys, matplotlib\nbefore = matplotlib.get_backend()\n"
+    code = ("import sys\n"
             "import ge, ge.run, ge.plot, ge.cli, bt, baselines.report, baselines.compare\n"
-            "print('matplotlib.pyplot' in sys.modules, matplotlib.get_backend() == before)")
+            "print('matplotlib.pyplot' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
-    assert out.split() == ["False", "True"]
+    assert out.split() == ["False"]
+    uses = [f"{p.relative_to(ROOT)}" for folder in ("ge", "bt", "recon_env", "baselines")
+            for p in (ROOT / folder).rglob("*.py") if "matplotlib.use(" in p.read_text()]
+    assert not uses, f"backend switched in {uses}"
