@@ -43,6 +43,20 @@ OUTCOMES = ("success", "aborted", "shot_down", "crashed", "fuel_out", "nan_state
 Command = tuple[int, int, int, Setpoint | None]
 _hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
 _PI = math.pi
+# the flag slots, by name (recon_env.vocabulary.FLAG_INDEX is the one table of them)
+_TARGET_DETECTED = cython.declare(cython.Py_ssize_t, FLAG_INDEX["target_detected"])
+_TARGET_CLASSIFIED = cython.declare(cython.Py_ssize_t, FLAG_INDEX["target_classified"])
+_TARGET_REPORTED = cython.declare(cython.Py_ssize_t, FLAG_INDEX["target_reported"])
+_ROUTE_COMPLETE = cython.declare(cython.Py_ssize_t, FLAG_INDEX["route_complete"])
+_IN_SEARCH_AREA = cython.declare(cython.Py_ssize_t, FLAG_INDEX["in_search_area"])
+_AT_BASE = cython.declare(cython.Py_ssize_t, FLAG_INDEX["at_base"])
+_IN_COMMS_RANGE = cython.declare(cython.Py_ssize_t, FLAG_INDEX["in_comms_range"])
+_THREAT_DETECTED = cython.declare(cython.Py_ssize_t, FLAG_INDEX["threat_detected"])
+_THREAT_TRACKED = cython.declare(cython.Py_ssize_t, FLAG_INDEX["threat_tracked"])
+_THREAT_ENGAGED = cython.declare(cython.Py_ssize_t, FLAG_INDEX["threat_engaged"])
+_AIRBORNE_THREAT_NEAR = cython.declare(cython.Py_ssize_t, FLAG_INDEX["airborne_threat_near"])
+_NEAR_THREAT_ZONE = cython.declare(cython.Py_ssize_t, FLAG_INDEX["near_threat_zone"])
+_FUEL_LOW = cython.declare(cython.Py_ssize_t, FLAG_INDEX["fuel_low"])
 
 
 def search_pattern(scenario: Scenario) -> list[tuple[float, float]]:
@@ -405,24 +419,24 @@ class World:
         home_radius: cython.double = home.radius
         comms_range: cython.double = sc.comms.range
         fuel: cython.double = s.fuel_kg
-        flags: cython.schar[::1] = b.flags  # FLAGS order
-        flags[0] = self.detected
-        flags[1] = self.classified
-        flags[2] = self.reported
-        flags[3] = b.waypoint >= len(sc.route.waypoints)
-        flags[4] = _hypot(area_e - east, area_n - north) <= area_radius
-        flags[5] = d_home <= home_radius
-        flags[6] = d_home <= comms_range
-        flags[7] = level >= 1
-        flags[8] = level >= 2
-        flags[9] = level >= 3
-        flags[10] = near_air
-        flags[11] = near_zone
+        flags: cython.schar[::1] = b.flags  # slots by name: vocabulary.FLAG_INDEX
+        flags[_TARGET_DETECTED] = self.detected
+        flags[_TARGET_CLASSIFIED] = self.classified
+        flags[_TARGET_REPORTED] = self.reported
+        flags[_ROUTE_COMPLETE] = b.waypoint >= len(sc.route.waypoints)
+        flags[_IN_SEARCH_AREA] = _hypot(area_e - east, area_n - north) <= area_radius
+        flags[_AT_BASE] = d_home <= home_radius
+        flags[_IN_COMMS_RANGE] = d_home <= comms_range
+        flags[_THREAT_DETECTED] = level >= 1
+        flags[_THREAT_TRACKED] = level >= 2
+        flags[_THREAT_ENGAGED] = level >= 3
+        flags[_AIRBORNE_THREAT_NEAR] = near_air
+        flags[_NEAR_THREAT_ZONE] = near_zone
         if d_home > home_radius:
             b.left_home = True
         if fuel < bingo:
             b.fuel_low = True
-        flags[12] = b.fuel_low
+        flags[_FUEL_LOW] = b.fuel_low
 
     def _chase(self, t: EnemyAircraft) -> tuple[float, float] | None:
         """Position of the nearest active blue aircraft this enemy detects, if any."""

@@ -331,3 +331,16 @@ def test_search_pattern_finds_target_anywhere(make_scenario, make_world):
             if w.detected:
                 break
         assert w.detected, f"target at {target} not found"
+
+
+def test_the_world_writes_every_flag_by_its_name():
+    from pathlib import Path
+
+    import recon_env.world
+    from recon_env.vocabulary import FLAGS
+
+    source = Path(recon_env.world.__file__).with_suffix(".py").read_text()
+    for name in FLAGS:
+        slot = f"_{name.upper()}"
+        assert f'{slot} = cython.declare(cython.Py_ssize_t, FLAG_INDEX["{name}"])' in source
+        assert f"flags[{slot}] = " in source, f"world.py never writes flag {name}"
