@@ -339,7 +339,7 @@ def test_the_world_writes_every_flag_by_its_name():
     import recon_env.world
     from recon_env.vocabulary import FLAGS
 
-    source = Path(recon_env.world.__file__).with_suffix(".py").read_text()
+    source = (Path(recon_env.__file__).parent / "world.py").read_text()
     for name in FLAGS:
         slot = f"_{name.upper()}"
         assert f'{slot} = cython.declare(cython.Py_ssize_t, FLAG_INDEX["{name}"])' in source
