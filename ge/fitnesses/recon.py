@@ -20,22 +20,21 @@ rotating seeds train on a new sample of the family every generation (``["scenari
 "scenario3~*"]`` mixes the scenario itself and its variants). Variant envs are kept in a small
 most-recently-used pool.
 
-:meth:`RolloutFitness.describe` turns the run's pick into the tree users read: simplified (same
+:meth:`RolloutFitness.describe` (from :class:`ge.fitnesses.trees.EpisodeFitness`, shared with
+the gym plugin) turns the run's pick into the tree users read: simplified (same
 behaviour), pruned (drops what its episodes never ticked) and, with ``trim``, trimmed: greedily,
 the smallest tree one edit smaller (``bt.reductions``) that does no worse than the pruned tree
 on any of the same episodes (score at least as high, no success lost) replaces it, until none
 does. Episode by episode, not on the mean: a mean lets a trim trade a loss on one map for a gain
 on another, which fits the pick's episodes rather than the family. Trimming is the parsimony
-step that needs the env, so it lives here, not in bt.
+step that needs the env, so it lives among the plugins, not in bt.
 """
 
 from __future__ import annotations
 
 import copy
-import functools
 import importlib
-import statistics
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -44,16 +43,14 @@ import gymnasium
 import bt
 from ge.config import RunConfig, build_section, check
 from ge.errors import ConfigError
-from ge.evaluation import Executor
-from ge.fitness import Fitness
+from ge.fitnesses.trees import EpisodeFitness
 from recon_env.seeds import VARIANT_HELDOUT
 from recon_env.variants import FAMILY
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
-CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
 
 
-class RolloutFitness:
+class RolloutFitness(EpisodeFitness):
     """Mean mission score of a BT phenotype over scenarios x evaluation seeds."""
 
     def __init__(
@@ -114,12 +111,6 @@ class RolloutFitness:
     def validation_note(self) -> str:
         return f" ({self.validation_flight_model})" if self.validation_flight_model else ""
 
-    def with_trim(self, trim: bool) -> RolloutFitness:
-        """The same fitness, trimming its described tree or not."""
-        other = copy.copy(self)
-        other.trim = trim
-        return other
-
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_envs"] = {}  # envs are rebuilt (once) in the receiving process
@@ -129,6 +120,10 @@ class RolloutFitness:
         """The (scenario, episode seed) pairs an evaluation on ``seeds`` plays."""
         return [(f"{s.removesuffix(FAMILY)}~{k}" if s.endswith(FAMILY) else s, k)
                 for s in self.scenarios for k in seeds or (0,)]
+
+    def case_of(self, record: dict[str, Any]) -> tuple[str, int]:
+        """The (scenario, seed) pair an episode record answers."""
+        return record["scenario"], record["seed"]
 
     def _warm(self, scenario: str) -> Any:
         """The kept env of ``scenario`` or None; variant envs beyond the pool are closed."""
@@ -181,99 +176,11 @@ class RolloutFitness:
             "target_guarded_by": mission.get("target_guarded_by"),
         }
 
-    def __call__(self, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
-        """Fitness of one phenotype on every (scenario, seed); raises on a bad tree."""
-        tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
-        return _fitness(tree, [self.episode(tree, s, seed) for s, seed in self.cases(seeds)])
-
-    def spread(self, executor: Executor, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
-        """``self(phenotype, seeds)``, its episodes played by ``executor`` (holding this
-        fitness) in tasks of ``CHUNK`` seeds: one long evaluation on every worker at once."""
-        if len(seeds) <= CHUNK:
-            return self(phenotype, seeds)
-        parts = executor.map([(phenotype, seeds[i:i + CHUNK])
-                              for i in range(0, len(seeds), CHUNK)])
-        for part in parts:
-            if part.failed:  # as the call in this process would have raised
-                raise RuntimeError(f"{phenotype}: {part.extra.get('error')}")
-        played = {(e["scenario"], e["seed"]): e for p in parts for e in p.extra["episodes"]}
-        tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
-        return _fitness(tree, [played[case] for case in self.cases(seeds)])
-
-    def describe(self, phenotype: str, seeds: tuple[int, ...],
-                 executor: Executor | None = None) -> dict[str, Any]:
-        """The tree as evolved, simplified, pruned (by traces of its episodes) and, with
-        ``trim``, trimmed on the same episodes, with metrics. With ``executor`` (holding this
-        fitness) the trim's evaluations are spread over its workers (:meth:`spread`)."""
-        score = self if executor is None else functools.partial(self.spread, executor)
-        tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
-        simple = bt.simplify(tree, self.vocabulary)
-        trace = bt.Trace(simple, record=False)  # one trace over all the episodes
-        for scenario, seed in self.cases(seeds):
-            self.episode(simple, scenario, seed, trace)
-        # pruning can leave single-child composites behind: simplify once more
-        pruned = bt.simplify(bt.prune(simple, trace), self.vocabulary)
-        check = score(bt.to_text(pruned), seeds)
-        stages = {"evolved": tree, "simplified": simple, "pruned": pruned}
-        out = {"simplified": bt.to_text(simple), "pruned": bt.to_text(pruned),
-               "pruned_fitness": _fitness_note(check)}
-        if self.trim:
-            trimmed, fit, tried = self.trimmed(pruned, seeds, check, score)
-            stages["trimmed"] = trimmed
-            out |= {"trimmed": bt.to_text(trimmed), "trimmed_fitness": _fitness_note(fit),
-                    "trim_evaluations": tried}
-        out["metrics"] = "complexity/depth " + ", ".join(
-            f"{k} {bt.complexity(t)}/{bt.depth(t)}" for k, t in stages.items())
-        return out
-
-    def trimmed(self, tree: bt.Node, seeds: tuple[int, ...], floor: Fitness,
-                score: Callable[[str, tuple[int, ...]], Fitness] | None = None
-                ) -> tuple[bt.Node, Fitness, int]:
-        """Greedy trim of ``tree``: the smallest reduction that does no worse than ``floor`` on
-        any of its episodes (score at least as high, no success lost) replaces it, until none
-        does. ``score`` (default: this fitness) evaluates a tree's text. Returns the tree, its
-        fitness and the number of trees scored."""
-        score = score or self
-        seen: set[bt.Node] = {tree}
-        best = floor
-        while True:
-            for smaller in bt.reductions(tree):
-                smaller = bt.simplify(smaller, self.vocabulary)
-                if smaller in seen:
-                    continue
-                seen.add(smaller)
-                fit = score(bt.to_text(smaller), seeds)
-                if _no_worse(fit, floor):
-                    tree, best = smaller, fit
-                    break
-            else:
-                return tree, best, len(seen) - 1
-
     def close(self) -> None:
         """Close the warm envs."""
         for env in self._envs.values():
             env.close()
         self._envs.clear()
-
-
-def _fitness(tree: bt.Node, episodes: list[dict[str, Any]]) -> Fitness:
-    return Fitness(statistics.fmean(e["score"] for e in episodes), {
-        "success_rate": statistics.fmean(e["outcome"] == "success" for e in episodes),
-        "complexity": bt.complexity(tree),
-        "depth": bt.depth(tree),
-        "episodes": episodes,
-    })
-
-
-def _no_worse(fit: Fitness, floor: Fitness) -> bool:
-    """Episode by episode: ``fit`` scores at least ``floor`` and succeeds wherever it did."""
-    return all(new["score"] >= old["score"]
-               and (new["outcome"] == "success" or old["outcome"] != "success")
-               for new, old in zip(fit.extra["episodes"], floor.extra["episodes"], strict=True))
-
-
-def _fitness_note(fit: Fitness) -> str:
-    return f"{fit.value:.4f} (success rate {fit.extra['success_rate']:.2f})"
 
 
 class TeamRolloutFitness(RolloutFitness):

@@ -5,7 +5,7 @@ import pickle
 import pytest
 
 import bt
-import ge.fitnesses.recon
+import ge.fitnesses.trees
 from ge.config import parse_config
 from ge.engine import Evolution
 from ge.evaluation import SerialExecutor, evaluate_safely
@@ -73,7 +73,7 @@ def test_describe_simplifies_prunes_and_trims_without_losing_score(fitness):
 
 
 def test_describe_spread_over_workers_gives_what_one_process_does(monkeypatch):
-    monkeypatch.setattr(ge.fitnesses.recon, "CHUNK", 1)  # a task per seed, two scenarios each
+    monkeypatch.setattr(ge.fitnesses.trees, "CHUNK", 1)  # a task per seed, two scenarios each
     family = RolloutFitness(scenarios=("scenario1", "scenario1~*"))
     padded = GOOD.replace("search_area)", "inverter(inverter(search_area)), climb)")
     seeds = (900, 901, 902)

@@ -1,0 +1,147 @@
+"""What every behaviour-tree episode fitness shares: scoring, spreading, describing, trimming.
+
+A plugin module, outside ge's core. :class:`EpisodeFitness` is the base of the recon rollout
+fitness (:mod:`ge.fitnesses.recon`) and the generic Gymnasium fitness (:mod:`ge.fitnesses.gym`).
+A subclass says how to play: ``vocabulary`` (the names a tree may use), ``cases(seeds)`` (the
+``(case, episode seed)`` pairs an evaluation plays), ``episode(tree, case, seed, trace)`` (one
+JSON-friendly episode record with at least ``score`` and ``outcome``) and ``case_of(record)``
+(the pair a record answers). The base turns that into the fitness (mean score; ``success_rate``
+is the share of outcomes ``"success"``), :meth:`~EpisodeFitness.spread` (one evaluation over an
+executor's workers) and :meth:`~EpisodeFitness.describe` (the run's pick simplified, pruned by
+the traces of its episodes and, with ``trim``, trimmed episode by episode).
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import statistics
+from collections.abc import Callable
+from typing import Any
+
+import bt
+from ge.evaluation import Executor
+from ge.fitness import Fitness
+
+CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
+
+Score = Callable[[str, tuple[int, ...]], Fitness]
+
+
+class EpisodeFitness:
+    """Mean episode score of a BT phenotype over the cases of the evaluation seeds."""
+
+    trim: bool = True
+
+    @property
+    def vocabulary(self) -> Any:
+        """The vocabulary trees are bound to."""
+        raise NotImplementedError
+
+    def cases(self, seeds: tuple[int, ...]) -> list[tuple[Any, int]]:
+        """The ``(case, episode seed)`` pairs an evaluation on ``seeds`` plays."""
+        raise NotImplementedError
+
+    def episode(self, tree: bt.Tree, case: Any, seed: int,
+                trace: bt.Trace | None = None) -> dict[str, Any]:
+        """Play one episode; its record has at least ``score`` and ``outcome``."""
+        raise NotImplementedError
+
+    def case_of(self, record: dict[str, Any]) -> tuple[Any, int]:
+        """The ``(case, seed)`` pair an episode record answers."""
+        raise NotImplementedError
+
+    def with_trim(self, trim: bool) -> EpisodeFitness:
+        """The same fitness, trimming its described tree or not."""
+        other = copy.copy(self)
+        other.trim = trim
+        return other
+
+    def __call__(self, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
+        """Fitness of one phenotype on every case; raises on a bad tree."""
+        tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
+        return episodes_fitness(tree, [self.episode(tree, c, s) for c, s in self.cases(seeds)])
+
+    def spread(self, executor: Executor, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
+        """``self(phenotype, seeds)``, its episodes played by ``executor`` (holding this
+        fitness) in tasks of ``CHUNK`` seeds: one long evaluation on every worker at once."""
+        if len(seeds) <= CHUNK:
+            return self(phenotype, seeds)
+        parts = executor.map([(phenotype, seeds[i:i + CHUNK])
+                              for i in range(0, len(seeds), CHUNK)])
+        for part in parts:
+            if part.failed:  # as the call in this process would have raised
+                raise RuntimeError(f"{phenotype}: {part.extra.get('error')}")
+        played = {self.case_of(e): e for p in parts for e in p.extra["episodes"]}
+        tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
+        return episodes_fitness(tree, [played[case] for case in self.cases(seeds)])
+
+    def describe(self, phenotype: str, seeds: tuple[int, ...],
+                 executor: Executor | None = None) -> dict[str, Any]:
+        """The tree as evolved, simplified, pruned (by traces of its episodes) and, with
+        ``trim``, trimmed on the same episodes, with metrics. With ``executor`` (holding this
+        fitness) the trim's evaluations are spread over its workers (:meth:`spread`)."""
+        score = self if executor is None else functools.partial(self.spread, executor)
+        tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
+        simple = bt.simplify(tree, self.vocabulary)
+        trace = bt.Trace(simple, record=False)  # one trace over all the episodes
+        for case, seed in self.cases(seeds):
+            self.episode(simple, case, seed, trace)
+        # pruning can leave single-child composites behind: simplify once more
+        pruned = bt.simplify(bt.prune(simple, trace), self.vocabulary)
+        check = score(bt.to_text(pruned), seeds)
+        stages = {"evolved": tree, "simplified": simple, "pruned": pruned}
+        out = {"simplified": bt.to_text(simple), "pruned": bt.to_text(pruned),
+               "pruned_fitness": fitness_note(check)}
+        if self.trim:
+            trimmed, fit, tried = self.trimmed(pruned, seeds, check, score)
+            stages["trimmed"] = trimmed
+            out |= {"trimmed": bt.to_text(trimmed), "trimmed_fitness": fitness_note(fit),
+                    "trim_evaluations": tried}
+        out["metrics"] = "complexity/depth " + ", ".join(
+            f"{k} {bt.complexity(t)}/{bt.depth(t)}" for k, t in stages.items())
+        return out
+
+    def trimmed(self, tree: bt.Node, seeds: tuple[int, ...], floor: Fitness,
+                score: Score | None = None) -> tuple[bt.Node, Fitness, int]:
+        """Greedy trim of ``tree``: the smallest reduction that does no worse than ``floor`` on
+        any of its episodes (score at least as high, no success lost) replaces it, until none
+        does. ``score`` (default: this fitness) evaluates a tree's text. Returns the tree, its
+        fitness and the number of trees scored."""
+        score = score or self
+        seen: set[bt.Node] = {tree}
+        best = floor
+        while True:
+            for smaller in bt.reductions(tree):
+                smaller = bt.simplify(smaller, self.vocabulary)
+                if smaller in seen:
+                    continue
+                seen.add(smaller)
+                fit = score(bt.to_text(smaller), seeds)
+                if no_worse(fit, floor):
+                    tree, best = smaller, fit
+                    break
+            else:
+                return tree, best, len(seen) - 1
+
+
+def episodes_fitness(tree: bt.Node, episodes: list[dict[str, Any]]) -> Fitness:
+    """Mean episode score, with success rate, complexity, depth and the episode records."""
+    return Fitness(statistics.fmean(e["score"] for e in episodes), {
+        "success_rate": statistics.fmean(e["outcome"] == "success" for e in episodes),
+        "complexity": bt.complexity(tree),
+        "depth": bt.depth(tree),
+        "episodes": episodes,
+    })
+
+
+def no_worse(fit: Fitness, floor: Fitness) -> bool:
+    """Episode by episode: ``fit`` scores at least ``floor`` and succeeds wherever it did."""
+    return all(new["score"] >= old["score"]
+               and (new["outcome"] == "success" or old["outcome"] != "success")
+               for new, old in zip(fit.extra["episodes"], floor.extra["episodes"], strict=True))
+
+
+def fitness_note(fit: Fitness) -> str:
+    """``"MEAN (success rate RATE)"`` for people."""
+    return f"{fit.value:.4f} (success rate {fit.extra['success_rate']:.2f})"
