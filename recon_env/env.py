@@ -36,14 +36,14 @@ The scenario's agent start (position, altitude, heading, speed, fuel). The targe
 and the threats' jitter are drawn from the episode's seed when the scenario says so.
 
 ## Episode End
-Terminated on success (reported, then back within the home radius), ``aborted`` (mission
-failed, aircraft safe: it has left the home radius, ``fuel_low`` has latched, and it is back
-within the home radius without the report), shot down, crash, fuel out, or a flight-model
-fault; truncated at the scenario's time limit. ``fuel_low`` latches: once the bingo estimate
-says turn home, it stays true for the rest of the episode. ``info["mission"]`` at
-episode end holds outcome, score, tiers reached, exposure seconds per level, fuel used,
-distance flown, and ``target_guarded_by``: the ground site whose engagement ring holds the
-target, or None. Every step's info has ``sim_time`` (s).
+Terminated on success (reported, then back within the home radius), ``aborted`` (mission failed,
+aircraft safe: it has left the home radius, ``fuel_low`` has latched, and it is back within the
+home radius with no classified target to report), shot down, crash, fuel out, or a flight-model
+fault; truncated at the scenario's time limit. ``fuel_low`` latches: once the bingo estimate says
+turn home, it stays true for the rest of the episode. ``info["mission"]`` at episode end holds
+outcome, score, tiers reached, exposure seconds per level, fuel used, distance flown, and
+``target_guarded_by``: the ground site whose engagement ring holds the target, or None. Every
+step's info has ``sim_time`` (s).
 
 ## Arguments
 ``gymnasium.make("Recon-v0", scenario="scenario1", flight_model="kinematic",

@@ -312,7 +312,8 @@ class World:
     @cython.cfunc
     def _threats(self, b: Blue) -> cython.void:
         """Threat levels, exposure, kills and the return home of one aircraft: success after
-        the report, else an abort once it has left, turned home on bingo fuel and is back."""
+        the report, else an abort once it has left, turned home on bingo fuel and is back with
+        no classified target to report (one that is classified may still report from base)."""
         sc, dt = self.scenario, self.dt
         i: cython.Py_ssize_t
         self._sense(b)
@@ -339,7 +340,7 @@ class World:
             w = sc.score
             b.bonus = (w.fuel * s.fuel_kg / b.spec.fuel_kg,
                        w.time * max(0.0, 1.0 - self.time / sc.limits.time_limit_s))
-        elif b.fuel_low and b.left_home:
+        elif b.fuel_low and b.left_home and not self.classified:  # nothing left to report
             b.aborted, b.outcome = True, "aborted"
 
     def _team_outcome(self, ended_now: list) -> str:

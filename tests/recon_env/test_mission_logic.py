@@ -273,6 +273,21 @@ def test_bingo_return_without_report_is_aborted(make_scenario, make_world):
     assert w.summary()["outcome"] == "aborted"
 
 
+def test_a_classified_target_can_still_be_reported_from_base_on_bingo(make_scenario,
+                                                                      make_world):
+    w = make_world(make_scenario(agent={**OUT_NORTH, "fuel_kg": 330.0}))
+    w.classified = w.detected = True  # classified out there, not yet reported
+    for _ in range(400):  # home in silence: at base on bingo, but not aborted
+        w.step([(RTB, 0, 0, None)])
+        assert w.outcome is None
+        if w.blues[0].flags[FLAG_INDEX["at_base"]]:
+            break
+    assert w.blues[0].flags[FLAG_INDEX["at_base"]] and w.blues[0].flags[FLAG_INDEX["fuel_low"]]
+    while w.outcome is None:
+        w.step([(RTB, 0, 1, None)])  # now transmit
+    assert w.outcome == "success"
+
+
 def test_back_at_base_without_bingo_flies_on(make_scenario, make_world):
     w = make_world(make_scenario(agent={**OUT_NORTH, "fuel_kg": 2000.0}))
     for _ in range(400):
