@@ -78,14 +78,17 @@ from recon_env.flight import FlightModel, Setpoint
 from recon_env.observation import observation_space, observe
 from recon_env.render import Renderer
 from recon_env.scenario import Scenario, load_scenario
-from recon_env.vocabulary import COMMS_MODES, MANOEUVRES, SENSOR_MODES, Vocabulary
+from recon_env.vocabulary import (
+    COMMS_MODES,
+    MANOEUVRES,
+    SENSOR_MODES,
+    InvalidActionError,
+    Vocabulary,
+    behaviour_command,
+)
 from recon_env.world import World
 
 ACTION_MODES = ("behaviour", "setpoint")
-
-
-class InvalidActionError(ValueError):
-    """An action outside the env's action space."""
 
 
 class ReconEnv(gym.Env):
@@ -152,20 +155,7 @@ class ReconEnv(gym.Env):
                        self.scenario.sensor.threat_warning_range)
 
     def _behaviour(self, action: Any) -> tuple[int, int, int]:
-        try:
-            a = np.asarray(action)
-            ok = a.shape == (3,) and a.dtype.kind in "iu"
-            if ok:
-                m, s, c = a.tolist()
-                ok = 0 <= m < len(MANOEUVRES) and 0 <= s < len(SENSOR_MODES) and \
-                    0 <= c < len(COMMS_MODES)
-        except (TypeError, ValueError):
-            ok = False
-        if not ok:
-            raise InvalidActionError(
-                f"Recon-v0 behaviour action must be 3 integers (manoeuvre 0-{len(MANOEUVRES)-1}, "
-                f"sensor 0-1, comms 0-1), got {action!r}")
-        return m, s, c
+        return behaviour_command(action, "Recon-v0")
 
     def _setpoint(self, action: Any) -> tuple[int, int, int, Setpoint]:
         try:

@@ -28,7 +28,6 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
-from recon_env.env import InvalidActionError
 from recon_env.flight import FlightModel
 from recon_env.observation import observation_space, observe, observe_red, red_observation_space
 from recon_env.render import Renderer
@@ -38,8 +37,10 @@ from recon_env.vocabulary import (
     MANOEUVRES,
     RED_MODES,
     SENSOR_MODES,
+    InvalidActionError,
     RedVocabulary,
     Vocabulary,
+    behaviour_command,
 )
 from recon_env.world import World
 
@@ -140,12 +141,7 @@ class ReconParallelEnv(ParallelEnv):
     def _blue_command(self, agent: str, actions: dict[str, Any]) -> tuple:
         if agent not in actions:
             raise InvalidActionError(f"no action for blue agent {agent!r}")
-        a = np.asarray(actions[agent])
-        if not (a.shape == (3,) and np.issubdtype(a.dtype, np.integer)
-                and self._act_spaces[agent].contains(a.astype(np.int64))):
-            raise InvalidActionError(f"{agent}: behaviour action must be 3 integers "
-                                     f"(manoeuvre, sensor, comms), got {actions[agent]!r}")
-        return int(a[0]), int(a[1]), int(a[2]), None
+        return (*behaviour_command(actions[agent], agent), None)
 
     def _red_command(self, agent: str, actions: dict[str, Any]) -> int:
         if agent not in actions:

@@ -64,6 +64,30 @@ FLAG_INDEX = {name: i for i, name in enumerate(FLAGS)}
 MANOEUVRE_INDEX = {name: i for i, name in enumerate(MANOEUVRES)}
 
 
+class InvalidActionError(ValueError):
+    """An action outside the env's action space."""
+
+
+def behaviour_command(action: Any, who: str) -> tuple[int, int, int]:
+    """A behaviour action (manoeuvre, sensor, comms) as three ints, or InvalidActionError naming
+    ``who`` (the env, or the agent of a team env): the one check Recon-v0 and the team env
+    share."""
+    try:
+        a = np.asarray(action)
+        ok = a.shape == (3,) and a.dtype.kind in "iu"
+        if ok:
+            m, s, c = a.tolist()
+            ok = 0 <= m < len(MANOEUVRES) and 0 <= s < len(SENSOR_MODES) and \
+                0 <= c < len(COMMS_MODES)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise InvalidActionError(
+            f"{who}: behaviour action must be 3 integers (manoeuvre 0-{len(MANOEUVRES) - 1}, "
+            f"sensor 0-{len(SENSOR_MODES) - 1}, comms 0-{len(COMMS_MODES) - 1}), got {action!r}")
+    return m, s, c
+
+
 @dataclass(frozen=True)
 class ConditionSpec:
     name: str
