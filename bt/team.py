@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
+from bt.engine import Trace
 from bt.nodes import Node
 from bt.policy import BTPolicy
 from bt.vocabulary import Vocabulary
@@ -24,7 +25,10 @@ class TeamPolicy:
     Node) for every agent in ``agents``."""
 
     def __init__(self, trees: Node | str | Mapping[str, Node | str], agents: Iterable[str],
-                 vocabulary_of: Callable[[str], Vocabulary]) -> None:
+                 vocabulary_of: Callable[[str], Vocabulary],
+                 trace_of: Callable[[str], Trace | None] | None = None) -> None:
+        """``trace_of(agent)`` gives the trace that counts that agent's node ticks (one trace
+        may serve several agents sharing a tree), or None."""
         agents = list(agents)
         if isinstance(trees, (str, Node)):
             trees = dict.fromkeys(agents, trees)
@@ -32,7 +36,8 @@ class TeamPolicy:
         if missing:
             raise KeyError(f"TeamPolicy: no tree for agent(s) {missing}; trees given for "
                            f"{sorted(trees)}")
-        self.policies = {a: BTPolicy(trees[a], vocabulary_of(a)) for a in agents}
+        self.policies = {a: BTPolicy(trees[a], vocabulary_of(a), trace_of and trace_of(a))
+                         for a in agents}
 
     def reset(self) -> None:
         """Start of an episode for every agent's tree."""

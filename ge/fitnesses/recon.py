@@ -227,13 +227,13 @@ class TeamRolloutFitness(RolloutFitness):
         """Play one team episode; the team's shared trace counts every team agent's ticks."""
         env = self.env(scenario)
         team = set(self._team(env))
-        policies = {a: bt.BTPolicy(tree if a in team else self.others_tree, env.vocabulary(a),
-                                   trace if a in team else None) for a in env.possible_agents}
+        policies = bt.TeamPolicy({a: tree if a in team else self.others_tree
+                                  for a in env.possible_agents}, env.possible_agents,
+                                 env.vocabulary, lambda a: trace if a in team else None)
         observations, _ = env.reset(seed=seed)
         steps, ret, infos = 0, 0.0, {}
         while env.agents:
-            actions = {a: policies[a](observations[a]) for a in env.agents}
-            observations, rewards, _, _, infos = env.step(actions)
+            observations, rewards, _, _, infos = env.step(policies(observations, env.agents))
             shared = [float(rewards[a]) for a in rewards if a in team]
             ret += shared[0] if shared else 0.0  # every team agent gets the team reward
             steps += 1
