@@ -24,7 +24,7 @@ from typing import Any
 from ge.errors import ConfigError
 from ge.initialisation import METHODS, InitSpec
 from ge.operators import CROSSOVERS, MUTATIONS
-from ge.selection import TIE_BREAKS
+from ge.selection import SELECTIONS, TIE_BREAKS
 
 PACKAGE_DIR = Path(__file__).parent
 
@@ -231,14 +231,14 @@ def validate(cfg: RunConfig) -> RunConfig:
     check(0 <= i.tail_ratio, p, "[init] tail_ratio", ">= 0", i.tail_ratio)
     check(i.max_depth <= g.max_depth, p, "[init] max_depth", f"<= [grammar] max_depth "
            f"({g.max_depth})", i.max_depth)
-    one_of(p, "[variation] crossover", v.crossover, CROSSOVERS)
+    one_of(p, "[variation] crossover", v.crossover, tuple(CROSSOVERS))
     one_of(p, "[variation] mutation", v.mutation, MUTATIONS)
     for key in ("crossover_prob", "mutation_prob"):
         value = getattr(v, key)
         check(0.0 <= value <= 1.0, p, f"[variation] {key}", "in [0, 1]", value)
     check(v.crossover_points >= 1, p, "[variation] crossover_points", ">= 1", v.crossover_points)
     check(v.max_retries >= 0, p, "[variation] max_retries", ">= 0", v.max_retries)
-    one_of(p, "[selection] method", s.method, ("tournament", "roulette", "lexicase"))
+    one_of(p, "[selection] method", s.method, tuple(SELECTIONS))
     one_of(p, "[selection] replacement", s.replacement, ("generational", "steady_state"))
     check(s.tournament_size >= 1, p, "[selection] tournament_size", ">= 1", s.tournament_size)
     check(0.0 < s.tournament_prob <= 1.0, p, "[selection] tournament_prob", "in (0, 1]",

@@ -30,7 +30,7 @@ from ge.fitness import Fitness, FitnessFunction, case_scores
 from ge.grammar import Grammar, load_grammar
 from ge.initialisation import Initialiser
 from ge.mapper import Mapper
-from ge.selection import lexicase, rank_order, roulette, tournament
+from ge.selection import SELECTIONS, rank_order
 from ge.stats import generation_record
 
 
@@ -88,6 +88,8 @@ class Evolution:
         self.mapper = Mapper(self.grammar, g.wraps, g.max_depth, g.consume_single)
         self.initialiser = Initialiser(self.mapper, g.codon_size, config.init)
         self.subtree = ops.SubtreeOperators(self.initialiser)
+        self._crossover_op = ops.CROSSOVERS[config.variation.crossover]
+        self._selection = SELECTIONS[config.selection.method]
         self.executor = executor or SerialExecutor(fitness)
         self.evaluator = Evaluator(self.executor, measure, config.evaluation.cache)
         self.refiner = Evaluator(refiner, measure, config.evaluation.cache) if refiner else None
@@ -137,16 +139,8 @@ class Evolution:
         v = self.config.variation
         if rng.random() >= v.crossover_prob:
             return a.genome, b.genome
-        if v.crossover == "subtree":
-            kids = self.subtree.crossover(a.genome, b.genome, rng)
-            if kids is not None:
-                return kids
-            return ops.fixed_onepoint(a.genome, b.genome, a.effective, b.effective, rng)
-        if v.crossover == "npoint":
-            return ops.npoint(a.genome, b.genome, a.effective, b.effective, rng,
-                              v.crossover_points)
-        op = ops.fixed_onepoint if v.crossover == "fixed_onepoint" else ops.variable_onepoint
-        return op(a.genome, b.genome, a.effective, b.effective, rng)
+        return self._crossover_op(a.genome, b.genome, a.effective, b.effective, rng,
+                                  v.crossover_points, self.subtree)
 
     def _mutate(self, genome: list[int], rng: np.random.Generator) -> Individual:
         v = self.config.variation
@@ -177,14 +171,7 @@ class Evolution:
         return kids
 
     def _select(self, pop: list[Individual], n: int, rng: np.random.Generator) -> np.ndarray:
-        s = self.config.selection
-        fits = [i.fitness for i in pop]
-        if s.method == "roulette":
-            return roulette(fits, n, rng)
-        if s.method == "lexicase":
-            return lexicase(fits, n, rng)
-        return tournament(rank_order(fits, s.tie_break), n, s.tournament_size,
-                          s.tournament_prob, rng)
+        return self._selection([i.fitness for i in pop], n, rng, self.config.selection)
 
     # -- the loop ---------------------------------------------------------------------------
     def start(self) -> RunState:

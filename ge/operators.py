@@ -11,6 +11,7 @@ grown one). Points are chosen so each side keeps at least one codon of its effec
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +20,6 @@ from ge.derivation import Node
 from ge.initialisation import Initialiser
 from ge.mapper import Mapper
 
-CROSSOVERS = ("fixed_onepoint", "variable_onepoint", "npoint", "subtree")
 MUTATIONS = ("int_flip", "subtree")
 
 Genome = list[int]
@@ -129,3 +129,24 @@ class SubtreeOperators:
         fresh = ini.grow_tree(rng, depth, full=False, rule=node.rule)
         codons = ini.genome_of(fresh, rng, tail=False)
         return genome[: node.codon] + codons + genome[node.end :]
+
+
+def _subtree_crossover(a: Genome, b: Genome, eff_a: int, eff_b: int,
+                       rng: np.random.Generator, points: int,
+                       subtree: SubtreeOperators) -> tuple[Genome, Genome]:
+    """Swap subtrees of one non-terminal; ``fixed_onepoint`` when the parents share none."""
+    kids = subtree.crossover(a, b, rng)
+    return kids if kids is not None else fixed_onepoint(a, b, eff_a, eff_b, rng)
+
+
+Crossover = Callable[[Genome, Genome, int, int, np.random.Generator, int, SubtreeOperators],
+                     tuple[Genome, Genome]]
+# ``[variation] crossover`` -> operator (genomes, effective lengths, rng, crossover_points, the
+# subtree operators): the engine resolves it once, config validation reads the names
+CROSSOVERS: dict[str, Crossover] = {
+    "fixed_onepoint": lambda a, b, ea, eb, rng, points, sub: fixed_onepoint(a, b, ea, eb, rng),
+    "variable_onepoint": lambda a, b, ea, eb, rng, points, sub: variable_onepoint(
+        a, b, ea, eb, rng),
+    "npoint": lambda a, b, ea, eb, rng, points, sub: npoint(a, b, ea, eb, rng, points),
+    "subtree": _subtree_crossover,
+}

@@ -18,7 +18,8 @@ for our fitness objects.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -89,3 +90,19 @@ def lexicase(fitnesses: Sequence[Fitness], n: int, rng: np.random.Generator) -> 
                 break
         picks[k] = valid[pool[rng.integers(len(pool))]]
     return picks
+
+
+def _tournament(fitnesses: Sequence[Fitness], n: int, rng: np.random.Generator,
+                s: Any) -> np.ndarray:
+    return tournament(rank_order(fitnesses, s.tie_break), n, s.tournament_size,
+                      s.tournament_prob, rng)
+
+
+Selection = Callable[[Sequence[Fitness], int, np.random.Generator, Any], np.ndarray]
+# ``[selection] method`` -> selection (fitnesses, n, rng, the [selection] section): the engine
+# resolves it once, config validation reads the names
+SELECTIONS: dict[str, Selection] = {
+    "tournament": _tournament,
+    "roulette": lambda fitnesses, n, rng, s: roulette(fitnesses, n, rng),
+    "lexicase": lambda fitnesses, n, rng, s: lexicase(fitnesses, n, rng),
+}
