@@ -35,31 +35,59 @@ from recon_env.vocabulary import FLAGS
 MAX_RANGE = 2.0e6
 PI = math.pi
 TWO_PI = 2.0 * math.pi
-OBS_FLOATS = 18  # own 6, waypoint, search_area, home 2 each, target 3, progress 3
 _hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
+
+# The layout of the float buffer, written once: field -> (low, high) per component, in buffer
+# order; observe() writes at these offsets, slices the Box fields out of the buffer by them,
+# and observation_space() builds the Boxes from them. The threat rows follow.
+BOX_FIELDS: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
+    "own": ((-MAX_RANGE, -MAX_RANGE, 0.0, -PI, 0.0, 0.0),
+            (MAX_RANGE, MAX_RANGE, 30000.0, PI, 1000.0, 1.0)),
+    "waypoint": ((-PI, 0.0), (PI, MAX_RANGE)),
+    "search_area": ((-PI, 0.0), (PI, MAX_RANGE)),
+    "home": ((-PI, 0.0), (PI, MAX_RANGE)),
+    "target": ((-PI, 0.0, 0.0), (PI, MAX_RANGE, 1.0)),
+    "progress": ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0)),
+}
+THREAT_ROW = ((0.0, 0.0, -PI, 0.0, 0.0), (1.0, 1.0, PI, MAX_RANGE, 3.0))
+
+
+def _offsets() -> dict[str, tuple[int, int]]:
+    out, start = {}, 0
+    for name, (low, _) in BOX_FIELDS.items():
+        out[name] = (start, start + len(low))
+        start += len(low)
+    return out
+
+
+OFFSETS = _offsets()  # field -> (start, stop) in the buffer
+OBS_FLOATS = OFFSETS["progress"][1]  # the Box fields; the threat rows follow
+_OWN = cython.declare(cython.Py_ssize_t, OFFSETS["own"][0])
+_WAYPOINT = cython.declare(cython.Py_ssize_t, OFFSETS["waypoint"][0])
+_SEARCH_AREA = cython.declare(cython.Py_ssize_t, OFFSETS["search_area"][0])
+_HOME = cython.declare(cython.Py_ssize_t, OFFSETS["home"][0])
+_TARGET = cython.declare(cython.Py_ssize_t, OFFSETS["target"][0])
+_PROGRESS = cython.declare(cython.Py_ssize_t, OFFSETS["progress"][0])
+_ROW = cython.declare(cython.Py_ssize_t, len(THREAT_ROW[0]))
 
 
 def observation_space(max_threats: int) -> spaces.Dict:
     """The Dict observation space for ``max_threats`` threat rows."""
     f32 = np.float32
 
-    def pair() -> spaces.Box:
-        return spaces.Box(np.array([-PI, 0.0], f32), np.array([PI, MAX_RANGE], f32), dtype=f32)
+    def box(name: str) -> spaces.Box:
+        low, high = BOX_FIELDS[name]
+        return spaces.Box(np.array(low, f32), np.array(high, f32), dtype=f32)
 
-    threat_low = np.tile(np.array([0, 0, -PI, 0, 0], f32), (max_threats, 1))
-    threat_high = np.tile(np.array([1, 1, PI, MAX_RANGE, 3], f32), (max_threats, 1))
     return spaces.Dict({
-        "own": spaces.Box(np.array([-MAX_RANGE, -MAX_RANGE, 0, -PI, 0, 0], f32),
-                          np.array([MAX_RANGE, MAX_RANGE, 30000, PI, 1000, 1], f32), dtype=f32),
+        "own": box("own"),
         "flags": spaces.MultiBinary(len(FLAGS)),
         "threat_level": spaces.Discrete(4),
-        "waypoint": pair(),
-        "search_area": pair(),
-        "home": pair(),
-        "target": spaces.Box(np.array([-PI, 0, 0], f32), np.array([PI, MAX_RANGE, 1], f32),
-                             dtype=f32),
-        "progress": spaces.Box(0.0, 1.0, (3,), dtype=f32),
-        "threats": spaces.Box(threat_low, threat_high, dtype=f32),
+        **{name: box(name) for name in ("waypoint", "search_area", "home", "target",
+                                         "progress")},
+        "threats": spaces.Box(np.tile(np.array(THREAT_ROW[0], f32), (max_threats, 1)),
+                              np.tile(np.array(THREAT_ROW[1], f32), (max_threats, 1)),
+                              dtype=f32),
     })
 
 
@@ -93,28 +121,28 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
     time: cython.double = world.time
     time_limit: cython.double = sc.limits.time_limit_s
     elapsed: cython.double = time / time_limit
-    buf = np.zeros(OBS_FLOATS + 5 * max_threats, np.float32)
+    buf = np.zeros(OBS_FLOATS + _ROW * max_threats, np.float32)
     values: cython.float[::1] = buf
-    values[0] = max_range if max_range < east else east
-    values[1] = max_range if max_range < north else north
-    values[2] = 30000.0 if 30000.0 < alt else alt
-    values[3] = (hdg + pi) % two_pi - pi
-    values[4] = 1000.0 if 1000.0 < speed else speed
-    values[5] = 1.0 if 1.0 < fuel else fuel
-    values[15] = dwell
-    values[16] = transmit
-    values[17] = 1.0 if 1.0 < elapsed else elapsed
+    values[_OWN] = max_range if max_range < east else east
+    values[_OWN + 1] = max_range if max_range < north else north
+    values[_OWN + 2] = 30000.0 if 30000.0 < alt else alt
+    values[_OWN + 3] = (hdg + pi) % two_pi - pi
+    values[_OWN + 4] = 1000.0 if 1000.0 < speed else speed
+    values[_OWN + 5] = 1.0 if 1.0 < fuel else fuel
+    values[_PROGRESS] = dwell
+    values[_PROGRESS + 1] = transmit
+    values[_PROGRESS + 2] = 1.0 if 1.0 < elapsed else elapsed
     # bearing (relative to the heading) and range of each point fill values[slot:slot + 2]
     area, home, wps = sc.search_area, sc.home, sc.route.waypoints
-    _bearing_range(values, 8, area.east, area.north, e, n, hdg)
-    _bearing_range(values, 10, home.east, home.north, e, n, hdg)
+    _bearing_range(values, _SEARCH_AREA, area.east, area.north, e, n, hdg)
+    _bearing_range(values, _HOME, home.east, home.north, e, n, hdg)
     if blue.waypoint < len(wps):
         wp = wps[blue.waypoint]
-        _bearing_range(values, 6, wp[0], wp[1], e, n, hdg)
+        _bearing_range(values, _WAYPOINT, wp[0], wp[1], e, n, hdg)
     if world.detected:
         target = world.target
-        _bearing_range(values, 12, target[0], target[1], e, n, hdg)
-        values[14] = 1.0
+        _bearing_range(values, _TARGET, target[0], target[1], e, n, hdg)
+        values[_TARGET + 2] = 1.0
     ranges, levels, threats = blue.ranges, blue.levels, world.threats
     rows = sorted([(ranges[i], i) for i, t in enumerate(threats)
                    if not t.is_air or ranges[i] <= warning_range])
@@ -125,18 +153,12 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         values[slot + 1] = 1.0 if t.is_air else 0.0
         _bearing_range(values, slot + 2, t.east, t.north, e, n, hdg)
         values[slot + 4] = levels[i]
-        slot += 5
-    return {
-        "own": buf[0:6],
-        "flags": blue.flags.copy(),
-        "threat_level": blue.threat_level,
-        "waypoint": buf[6:8],
-        "search_area": buf[8:10],
-        "home": buf[10:12],
-        "target": buf[12:15],
-        "progress": buf[15:18],
-        "threats": buf[18:].reshape(max_threats, 5),
-    }
+        slot += _ROW
+    obs = {name: buf[start:stop] for name, (start, stop) in OFFSETS.items()}
+    obs["flags"] = blue.flags.copy()
+    obs["threat_level"] = blue.threat_level
+    obs["threats"] = buf[OBS_FLOATS:].reshape(max_threats, _ROW)
+    return obs
 
 
 @cython.cfunc
