@@ -10,6 +10,7 @@ BT.CPP XML interchange, rendering, metrics and simplification. Knows nothing of 
 from bt.btcpp_xml import TreeXmlError, from_xml, to_xml
 from bt.engine import BoundTree, Trace, bind
 from bt.episode import Episode, Policy, play
+from bt.functions import FunctionVocabulary
 from bt.metrics import complexity, depth
 from bt.nodes import KINDS, Node, Tree, TreeStructureError, leaf, node
 from bt.policy import BTPolicy
@@ -30,6 +31,7 @@ __all__ = [
     "BTPolicy",
     "TeamPolicy",
     "ScriptedVocabulary",
+    "FunctionVocabulary",
     "BindError",
     "BoundTree",
     "ConditionSpec",
