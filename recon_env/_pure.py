@@ -1,9 +1,9 @@
 """The switch between the compiled core and its pure-Python sources.
 
 ``setup.py`` may compile some recon_env modules (Cython, pure-Python mode) into extension
-modules beside their ``.py`` files; Python imports those first. Importing this module
-(recon_env's ``__init__`` does it first) puts a finder in front that loads a module from its
-``.py`` source instead when
+modules beside their ``.py`` files; Python imports those first. While recon_env's
+``__init__`` imports its modules (every compiled one among them), :func:`source_first` puts a
+finder in front that loads a module from its ``.py`` source instead when
 
 - ``RECON_PURE_PYTHON=1`` is in the environment: every module, the interpreted path (the same
   results bit for bit, slower), e.g. to test both paths on one build; or
@@ -11,11 +11,13 @@ modules beside their ``.py`` files; Python imports those first. Importing this m
   by the build, holds their hashes): a stale build after an edit, with a warning, so an edit
   never silently runs the old code.
 
-:func:`compiled_modules` says which modules run compiled.
+:func:`compiled_modules` says which modules run compiled. The finder is removed again once
+``recon_env`` is imported: importing it leaves no import hook behind.
 """
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import importlib.abc
@@ -25,6 +27,7 @@ import json
 import os
 import sys
 import warnings
+from collections.abc import Iterator
 from pathlib import Path
 from types import ModuleType
 
@@ -74,8 +77,15 @@ class SourceFirstFinder(importlib.abc.MetaPathFinder):
             fullname, source, loader=importlib.machinery.SourceFileLoader(fullname, str(source)))
 
 
-if not any(isinstance(f, SourceFirstFinder) for f in sys.meta_path):
-    sys.meta_path.insert(0, SourceFirstFinder())
+@contextlib.contextmanager
+def source_first() -> Iterator[None]:
+    """Within the block, recon_env modules load from source when asked to or when stale."""
+    finder = SourceFirstFinder()
+    sys.meta_path.insert(0, finder)
+    try:
+        yield
+    finally:
+        sys.meta_path.remove(finder)
 
 
 def is_compiled(module: ModuleType) -> bool:

@@ -129,3 +129,12 @@ def test_a_failed_build_warns_and_installs_nothing(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "compiled core not built" in done.stderr
     assert not list((tmp_path / "recon_env").rglob("*.so"))
+
+
+def test_importing_recon_env_leaves_no_import_hook_and_every_compiled_module_loaded():
+    code = ("import sys\nbefore = list(sys.meta_path)\nimport recon_env\n"
+            "print(sys.meta_path == before)\n"
+            "print(sorted(n for n in recon_env._pure.built_from() if n not in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split("\n")
+    assert out[:2] == ["True", "[]"]
