@@ -4,24 +4,27 @@ A checkpoint is ``<out>/checkpoints/gen-NNNNNN.ckpt`` (``NNNNNN`` the generation
 
 1. the line ``GE-CHECKPOINT 1`` (format name and version);
 2. one line of JSON: ``generation``, ``logged`` (the log position: how many generation records
-   the run log held when it was written), ``payload_bytes`` and ``sha256`` of part 3;
+   the run log held when it was written), ``run_id`` and ``config_hash`` (the run it belongs
+   to, :mod:`ge.runfolder`), ``payload_bytes`` and ``sha256`` of part 3;
 3. a pickle (protocol 5) of ``{"config": RunConfig, "state": RunState}``: population and genomes,
    fitness cache, the evolution's RNG (its bit-generator state), the history of log records,
    the best individual so far.
 
-A file is written to a temporary name in the same folder, flushed and fsync'ed, then renamed
-over its final name (and the folder fsync'ed), so a reader never sees half a file under a final
-name. Only the newest ``keep`` checkpoints are kept. :func:`read_checkpoint` checks the magic
-line, the header, the length and the digest and raises :class:`CheckpointError` naming the file
-and what is wrong; :func:`latest_checkpoint` falls back to the previous file when the newest is
-damaged. A resume rewrites the JSONL/CSV log from the checkpoint's history up to ``logged``, so
-lines appended after the checkpoint (a kill between log append and checkpoint) are dropped.
+A file is written to a temporary name in the same folder, flushed and fsync'ed, then renamed over
+its final name (and the folder fsync'ed), so a reader never sees half a file under a final name.
+Only the newest ``keep`` checkpoints are kept. :func:`read_checkpoint` checks the magic line, the
+header, the length, the digest and that the pickle loads, and raises :class:`CheckpointError`
+naming the file and what is wrong; :func:`latest_checkpoint` falls back to the previous file when
+the newest is damaged. Files are created with the umask's normal mode, like every other output. A
+resume rewrites the JSONL/CSV log from the checkpoint's history up to ``logged``, so lines appended
+after the checkpoint (a kill between log append and checkpoint) are dropped.
 
 Pickle runs code on load: resume only checkpoints your own runs wrote.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import logging
@@ -53,6 +56,8 @@ class Checkpoint:
     config: RunConfig
     state: RunState
     path: Path
+    run_id: str | None = None  # None: written before checkpoints named their run
+    config_hash: str | None = None
 
 
 def checkpoint_folder(out: str | Path) -> Path:
@@ -60,18 +65,29 @@ def checkpoint_folder(out: str | Path) -> Path:
     return Path(out) / FOLDER
 
 
-def encode(config: RunConfig, state: RunState) -> bytes:
+def encode(config: RunConfig, state: RunState, run_id: str = "", config_hash: str = "") -> bytes:
     """The bytes of a checkpoint of ``state`` (see the module docstring for the format)."""
     payload = pickle.dumps({"config": config, "state": state}, protocol=5)
-    header = {"generation": state.generation, "logged": state.logged,
-              "payload_bytes": len(payload), "sha256": hashlib.sha256(payload).hexdigest()}
+    header = {"generation": state.generation, "logged": state.logged, "run_id": run_id,
+              "config_hash": config_hash, "payload_bytes": len(payload),
+              "sha256": hashlib.sha256(payload).hexdigest()}
     return MAGIC + json.dumps(header).encode() + b"\n" + payload
 
 
+@functools.cache
+def _file_mode() -> int:
+    """The mode a plain ``open(path, "w")`` gives: 0o666 less the umask (read once)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def write_atomically(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file, fsync and rename."""
+    """Write ``data`` to ``path`` via a temporary file, fsync and rename (the file gets the
+    umask's normal mode, not the temporary file's 0600)."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, _file_mode())
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
@@ -120,8 +136,14 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
                               f"header says {size}")
     if hashlib.sha256(payload).hexdigest() != digest:
         raise CheckpointError(f"{path}: damaged: payload sha256 does not match the header")
-    content = pickle.loads(payload)
-    return Checkpoint(content["config"], content["state"], path)
+    try:
+        content = pickle.loads(payload)
+        config, state = content["config"], content["state"]
+    except Exception as exc:  # noqa: BLE001 - any failure to unpickle means: unusable here
+        raise CheckpointError(f"{path}: the payload does not load ({type(exc).__name__}: "
+                              f"{exc}); written by another version of the code?") from exc
+    return Checkpoint(config, state, path, header.get("run_id") or None,
+                      header.get("config_hash") or None)
 
 
 def latest_checkpoint(out: str | Path) -> Checkpoint:
@@ -148,10 +170,12 @@ class Checkpointer:
     at the end) can write the last complete generation without touching a half-bred one.
     """
 
-    def __init__(self, out: str | Path, every: int = 1, keep: int = 2) -> None:
+    def __init__(self, out: str | Path, every: int = 1, keep: int = 2, run_id: str = "",
+                 config_hash: str = "") -> None:
         self.folder = checkpoint_folder(out)
         self.every = every
         self.keep = keep
+        self.run_id, self.config_hash = run_id, config_hash
         self._pending: tuple[bytes, int] | None = None
         self.last: Path | None = None
 
@@ -159,7 +183,7 @@ class Checkpointer:
         """Call after each generation is logged."""
         if self.every <= 0:
             return
-        self._pending = (encode(config, state), state.generation)
+        self._pending = (encode(config, state, self.run_id, self.config_hash), state.generation)
         if state.generation % self.every == 0:
             self.flush()
 

@@ -7,7 +7,9 @@ its ``generations.jsonl``), so plots of old runs can be made again. ``python -m 
 ``--executor serial|process|ray`` and ``--ray-address auto`` choose where evaluations run;
 ``python -m ge evolve --resume DIR`` continues the run whose output folder is DIR from its
 newest intact checkpoint (with the checkpoint's config; only the executor may be changed).
-Ctrl-C writes a checkpoint and exits with code 130.
+Ctrl-C writes a checkpoint (when a generation has finished) and exits with code 130. An output
+folder that holds a run is refused unless ``--overwrite``; a folder another run is using is
+refused while its lock is live (``ge.runfolder``).
 
 Also installed as the console script ``recon-evolve`` (same arguments).
 """
@@ -45,6 +47,9 @@ def _parser() -> argparse.ArgumentParser:
     evolve.add_argument("--checkpoint-every", type=int,
                         help="override [run] checkpoint_every (0: no checkpoints)")
     evolve.add_argument("--quiet", action="store_true", help="no progress bar")
+    evolve.add_argument("--overwrite", action="store_true",
+                        help="replace the run already in the output folder (its files are "
+                             "removed first); without it such a folder is refused")
     plot = sub.add_parser("plot", help="redraw a run's per-generation plot from its JSONL log")
     plot.add_argument("run", help="run output folder or its generations.jsonl")
     plot.add_argument("--out", help="PNG to write (default: progress.png beside the log)")
@@ -89,6 +94,17 @@ def _plot(run: str, out: str | None) -> int:
     return 0
 
 
+def _resumable(out: str) -> str:
+    """What a Ctrl-C leaves: a checkpoint to resume from, or nothing yet."""
+    try:
+        found = latest_checkpoint(out)
+    except GEError:
+        return (f"no checkpoint was written yet (it is written after each generation); "
+                f"start again with --overwrite --out {out}")
+    return (f"checkpoint of generation {found.state.generation} in {found.path.parent}; "
+            f"continue with python -m ge evolve --resume {out}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit code."""
     parser = _parser()
@@ -112,13 +128,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                 seed=args.seed, out=args.out, generations=args.generations,
                 checkpoint_every=args.checkpoint_every, **where,
             )
-        result = run_evolution(cfg, progress=not args.quiet, resume=resume)
+        result = run_evolution(cfg, progress=not args.quiet, resume=resume,
+                               overwrite=args.overwrite)
     except GEError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"\ninterrupted: checkpoint in {cfg.run.out}/checkpoints; continue with "
-              f"python -m ge evolve --resume {cfg.run.out}", file=sys.stderr)
+        print(f"\ninterrupted: {_resumable(cfg.run.out)}", file=sys.stderr)
         return 130
     s = result.summary
     value = "none valid" if s["best_fitness"] is None else f"{s['best_fitness']:.4g}"

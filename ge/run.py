@@ -11,6 +11,7 @@ finished run (e.g. one made before trimming existed).
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import math
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from ge import runfolder
 from ge.checkpoint import (
     Checkpoint,
     Checkpointer,
@@ -77,13 +79,38 @@ def run_evolution(
     executor: Executor | None = None,
     progress: bool | None = None,
     resume: Checkpoint | None = None,
+    overwrite: bool = False,
 ) -> RunResult:
     """Run ``cfg`` to the end, writing the log, summary and plot into ``cfg.run.out``.
 
+    The folder is claimed first (:mod:`ge.runfolder`): one that holds another run is refused
+    unless ``overwrite`` (which removes that run's files), and it is locked while the run goes.
     With ``resume`` the run goes on from that checkpoint's state (its config should be ``cfg``,
-    up to the output folder and executor); the log is rewritten to the checkpoint's position.
-    Ctrl-C writes a checkpoint of the last complete generation, then raises KeyboardInterrupt.
+    up to the output folder, executor and generations; a checkpoint of another run or config is
+    refused); the log is rewritten to the checkpoint's position. Ctrl-C writes a checkpoint of
+    the last complete generation, then raises KeyboardInterrupt.
     """
+    out = Path(cfg.run.out)
+    digest = config_hash(cfg)
+    if resume is None:
+        claimed = runfolder.claim(out, digest, overwrite)
+    else:
+        claimed = runfolder.resume(out, resume.run_id, resume.config_hash or digest, digest)
+    with claimed:
+        return _run(cfg, claimed, fitness, executor, progress, resume)
+
+
+def config_hash(cfg: RunConfig) -> str:
+    """The hash of the config fields that change a run's course (not where it runs or writes,
+    how its final pick is made, or how many generations it goes on for)."""
+    part = _evolution_part(cfg)
+    part = dataclasses.replace(part, run=dataclasses.replace(part.run, generations=0))
+    return hashlib.sha256(repr(part).encode()).hexdigest()[:16]
+
+
+def _run(cfg: RunConfig, claimed: runfolder.Claim, fitness: FitnessFunction | None,
+         executor: Executor | None, progress: bool | None, resume: Checkpoint | None
+         ) -> RunResult:
     fitness = fitness or build_fitness(cfg)
     own_executor = executor is None
     executor = executor or build_executor(cfg, fitness)
@@ -92,7 +119,8 @@ def run_evolution(
     out = Path(cfg.run.out)
     log = RunLog(out)
     log.start()
-    checkpoints = Checkpointer(out, cfg.run.checkpoint_every)
+    checkpoints = Checkpointer(out, cfg.run.checkpoint_every, run_id=claimed.run_id,
+                               config_hash=claimed.config_hash)
     show = cfg.run.progress if progress is None else progress
     bar = tqdm(total=cfg.run.generations + 1, desc="generations", unit="gen", disable=not show)
     try:
@@ -252,7 +280,9 @@ def reuse_run(cfg: RunConfig, progress: bool = False) -> dict[str, Any]:
         return json.loads((out / "summary.json").read_text())
     result = run_evolution(cfg, progress=progress, resume=checkpoint)
     # the newest checkpoint now carries the new pick, so reusing again reads the summary
-    save_checkpoint(checkpoint_folder(out), encode(cfg, result.state), result.state.generation)
+    save_checkpoint(checkpoint_folder(out), encode(cfg, result.state, checkpoint.run_id or "",
+                                                   checkpoint.config_hash or ""),
+                    result.state.generation)
     return result.summary
 
 

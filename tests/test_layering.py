@@ -15,7 +15,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 GE_CORE = ["__init__", "__main__", "checkpoint", "cli", "config", "derivation", "engine", "errors",
            "evaluation", "fitness", "grammar", "initialisation", "mapper", "operators", "plot",
-           "plugins", "run", "selection", "stats", "executors/__init__", "executors/pool",
+           "plugins", "run", "runfolder", "selection", "stats", "executors/__init__",
+           "executors/pool",
            "executors/ray_executor"]
 RULES = {
     "recon_env": (sorted((ROOT / "recon_env").rglob("*.py")), {"bt", "ge", "baselines"}),

@@ -32,6 +32,7 @@ import hashlib
 import math
 import os
 import shutil
+import socket
 import tempfile
 import weakref
 from importlib import resources
@@ -86,6 +87,30 @@ def _autopilot_xml() -> bytes:
 def _cache_root() -> Path:
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "recon_env"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def scratch_dir(cache_root: Path | None = None) -> Path:
+    """A new per-process folder under ``<cache>/scratch`` (named ``HOST-PID-...``) for the
+    initial-conditions file; the folders of processes of this host that are gone (a SIGKILL
+    leaves its folder behind) are swept first."""
+    root = (cache_root or _cache_root()) / "scratch"
+    root.mkdir(parents=True, exist_ok=True)
+    host = socket.gethostname()
+    for folder in root.iterdir():
+        owner, _, pid = folder.name.rpartition("-")[0].rpartition("-")  # HOST-PID-random
+        if owner == host and pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+            shutil.rmtree(folder, ignore_errors=True)
+    return Path(tempfile.mkdtemp(prefix=f"{host}-{os.getpid()}-", dir=root))
 
 
 def prepare_aircraft_dir(aircraft: str = "f16", cache_root: Path | None = None) -> Path:
@@ -174,7 +199,7 @@ class JSBSimFlightModel:
             raise JSBSimSetupError(f"{aircraft_path}: properties not found: {missing}")
         self._state_getters = tuple(nodes[p].get_double_value for p in STATE_PROPERTIES)
         self._setpoint_setters = tuple(nodes[p].set_double_value for p in SETPOINT_PROPERTIES)
-        self._scratch = Path(tempfile.mkdtemp(prefix="recon_jsbsim_ic_"))
+        self._scratch = scratch_dir()
         self._ic_file = self._scratch / "start.xml"
         self._cleanup = weakref.finalize(self, shutil.rmtree, self._scratch, True)
         self._frame = LocalFrame(0.0, 0.0)

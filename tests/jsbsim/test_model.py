@@ -199,3 +199,26 @@ def test_construction_prints_nothing(capfd):
     JSBSimFlightModel().close()
     out, err = capfd.readouterr()
     assert out == "" and err == ""
+
+
+def test_scratch_folders_live_in_the_cache_and_dead_processes_ones_are_swept(tmp_path):
+    import os
+    import socket
+    import subprocess
+    import sys
+
+    from recon_env.flight.jsbsim_model import _cache_root, scratch_dir
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    host = socket.gethostname()
+    left = tmp_path / "scratch" / f"{host}-{dead.pid}-abc123"  # what a SIGKILL leaves
+    alive = tmp_path / "scratch" / f"{host}-{os.getppid()}-def456"
+    other_host = tmp_path / "scratch" / f"elsewhere-{dead.pid}-ghi789"
+    for folder in (left, alive, other_host):
+        folder.mkdir(parents=True)
+    mine = scratch_dir(tmp_path)
+    assert not left.exists() and alive.exists() and other_host.exists()
+    assert mine.parent == tmp_path / "scratch" and mine.name.startswith(f"{host}-{os.getpid()}-")
+    model = JSBSimFlightModel()
+    assert model._scratch.parent == _cache_root() / "scratch"
