@@ -102,9 +102,11 @@ def load_experiment(name_or_path: str | Path) -> Experiment:
     return exp
 
 
-def run_dirs(exp: Experiment, reuse: bool, workers: int | None) -> list[Path]:
+def run_dirs(exp: Experiment, reuse: bool, workers: int | None,
+             overwrite: bool = False) -> list[Path]:
     """One GE run per seed; with ``reuse``, a finished run is read instead (its final pick made
-    again if the ge config now picks differently, ``ge.run.reuse_run``)."""
+    again if the ge config now picks differently, ``ge.run.reuse_run``); a folder holding a run
+    that is not reused is refused unless ``overwrite``."""
     from ge.config import load_config
     from ge.run import reuse_run, run_evolution
 
@@ -116,7 +118,7 @@ def run_dirs(exp: Experiment, reuse: bool, workers: int | None) -> list[Path]:
         if reuse and (out / "summary.json").is_file():
             reuse_run(run_cfg, progress=True)
         else:
-            run_evolution(run_cfg, progress=True)
+            run_evolution(run_cfg, progress=True, overwrite=overwrite)
         dirs.append(out)
     return dirs
 
@@ -271,10 +273,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", required=True, help="experiment name or TOML path")
     ap.add_argument("--reuse", action="store_true", help="reuse finished GE runs")
+    ap.add_argument("--overwrite", action="store_true",
+                    help="evolve again into run folders that hold runs (replacing them)")
     ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args(argv)
     exp = load_experiment(args.config)
-    runs = run_dirs(exp, args.reuse, args.workers)
+    runs = run_dirs(exp, args.reuse, args.workers, args.overwrite)
     entries = [load_entry(b) for b in exp.baselines] + [load_entry(str(r)) for r in runs]
     heldout_seeds = list(range(exp.heldout_seeds)) if exp.heldout_seeds else None
     rows = compare(entries, scenario_list([training_scenario(exp)], exp.heldout, heldout_seeds),

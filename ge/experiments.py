@@ -36,7 +36,8 @@ from ge.run import reuse_run, run_evolution
 
 
 def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str | None,
-            out: str, test_seeds: tuple[int, ...] = (), reuse: bool = False) -> dict[str, Any]:
+            out: str, test_seeds: tuple[int, ...] = (), reuse: bool = False,
+            overwrite: bool = False) -> dict[str, Any]:
     """Run one evolution (or, with ``reuse``, read the finished run in ``out``) and return its
     record; ``test_seeds`` re-fly the tree users get (trimmed, else pruned, else as evolved)."""
     cfg = load_config(config, assignments).with_overrides(
@@ -52,7 +53,7 @@ def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str 
         history = [json.loads(line) for line in
                    (folder / "generations.jsonl").read_text().splitlines() if line]
     else:
-        result = run_evolution(cfg, progress=False)
+        result = run_evolution(cfg, progress=False, overwrite=overwrite)
         summary, history = result.summary, result.state.history
     extra, tree = summary["best_extra"], summary.get("tree", {})
     flown = tree.get("trimmed") or tree.get("pruned") or summary["best_phenotype"]
@@ -132,6 +133,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         metavar="SECTION.KEY=VALUE")
     parser.add_argument("--reuse", action="store_true",
                         help="read runs already finished in OUT instead of evolving them again")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="evolve again into run folders that hold runs (replacing them)")
     args = parser.parse_args(argv)
     scenarios = (args.scenarios or ["scenario1", "scenario2", "scenario3"]
                  if args.kind == "recon" else [None])
@@ -145,7 +148,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     test_seeds = tuple(args.test_seeds) if args.kind == "recon" else ()
     jobs = [(args.config, assignments, seed, scenario,
              str(out / (scenario or args.kind).replace("*", "all") / f"seed{seed}"), test_seeds,
-             args.reuse)
+             args.reuse, args.overwrite)
             for scenario in scenarios for seed in range(1, args.seeds + 1)]
     records = []
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
