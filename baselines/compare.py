@@ -40,8 +40,9 @@ import json
 import math
 import os
 import statistics
+import sys
 from collections import Counter, OrderedDict
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -53,7 +54,7 @@ import bt
 import recon_env
 from baselines import load_tree, tree_path
 from recon_env.mission import MissionRecord
-from recon_env.scenario import Scenario
+from recon_env.scenario import Scenario, ScenarioError
 from recon_env.suite import CURRENT as SUITE_CURRENT
 from recon_env.suite import load_suite
 from recon_env.variants import heldout_variants
@@ -366,20 +367,45 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--suite", nargs="?", const=SUITE_CURRENT, metavar="VERSION",
                     help=f"fly the out-of-family suite (default version {SUITE_CURRENT}), a row "
                          "per file and one pooling them; for reports only, never for choosing")
-    ap.add_argument("--seeds", type=int, default=30, help="episodes per cell: seeds 0..N-1")
-    ap.add_argument("--first-seed", type=int, default=0)
+    ap.add_argument("--seeds", type=_at_least(1), default=30,
+                    help="episodes per cell: seeds 0..N-1")
+    ap.add_argument("--first-seed", type=_at_least(0), default=0)
     ap.add_argument("--flight-models", nargs="+", default=["kinematic"],
                     choices=recon_env.flight.FLIGHT_MODELS)
-    ap.add_argument("--heldout", type=int, default=0, help="held-out variants per scenario")
-    ap.add_argument("--heldout-seeds", type=int,
+    ap.add_argument("--heldout", type=_at_least(0), default=0,
+                    help="held-out variants per scenario")
+    ap.add_argument("--heldout-seeds", type=_at_least(1),
                     help="episodes per held-out variant: seeds from --first-seed (default: "
                          "--seeds)")
-    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--workers", type=_at_least(0), default=0,
+                    help="worker processes (0, the default: one per CPU, like ge's workers = 0)")
     ap.add_argument("--out", type=Path, default=Path("results/compare"))
     args = ap.parse_args(argv)
-    if args.heldout_seeds is not None and args.heldout_seeds < 1:
-        ap.error(f"--heldout-seeds must be at least 1, got {args.heldout_seeds}")
+    try:
+        return _compare(args)
+    except (ScenarioError, FileNotFoundError, ModuleNotFoundError, bt.TreeSyntaxError,
+            bt.BindError, bt.TreeStructureError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _at_least(low: int) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"expected at least {low}, got {value}")
+        return value
+    return parse
+
+
+def _compare(args: argparse.Namespace) -> int:
     entries = [load_entry(t) for t in args.trees]
+    for entry, spec in zip(entries, args.trees, strict=True):  # a bad tree fails here, not in
+        if not entry.ppo:                                      # a worker
+            bt.parse(entry.text, recon_env.vocabulary(), source=spec)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     heldout_seeds = (None if args.heldout_seeds is None else
                      list(range(args.first_seed, args.first_seed + args.heldout_seeds)))
@@ -391,7 +417,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         suite = load_suite(args.suite)
         cases += [(sc.name, sc, None) for sc in suite]
         pools = {sc.name: f"suite {args.suite} (all {len(suite)})" for sc in suite}
-    result = run_comparison(entries, cases, seeds, args.flight_models, args.workers, pools)
+    workers = args.workers or os.cpu_count() or 1
+    result = run_comparison(entries, cases, seeds, args.flight_models, workers, pools)
     md, csv_path = write_tables(result.rows, args.out)
     episodes_path = write_episodes(result.episodes, args.out)
     print(to_markdown(result.rows))

@@ -59,6 +59,10 @@ class TreeStructureError(ValueError):
         self.expected, self.found = expected, found
         super().__init__(f"expected {expected}, found {found}")
 
+    def __reduce__(self) -> tuple:
+        """Pickles with its fields (it crosses process pools)."""
+        return type(self), (self.expected, self.found)
+
 
 @dataclass(frozen=True, slots=True)
 class ParamSpec:

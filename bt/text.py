@@ -48,6 +48,10 @@ class TreeSyntaxError(ValueError):
         self.expected, self.found = expected, found
         super().__init__(f"{source}:{line}:{column}: expected {expected}, found {found}")
 
+    def __reduce__(self) -> tuple:
+        """Pickles with its fields (it crosses process pools)."""
+        return type(self), (self.source, self.line, self.column, self.expected, self.found)
+
 
 class _Parser:
     def __init__(self, text: str, source: str) -> None:

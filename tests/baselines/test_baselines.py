@@ -190,3 +190,31 @@ def test_pivot_has_a_column_per_tree_and_a_row_per_scenario_and_model():
     assert lines[0] == "| scenario | model | n | baseline | classify_first |"
     assert lines[2].startswith("| scenario1 | kinematic | 2 | 1.00 (0.34-1.00) | ")
     assert len(lines) == 3
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--trees", "nosuchtree"], "nosuchtree: no such tree file"),
+    (["--scenarios", "nosuch"], "nosuch: no such scenario file"),
+    (["--scenarios", "gen:nosuch~1"], "nosuch"),
+])
+def test_compare_names_a_users_mistake_in_one_line(argv, needle, capsys, tmp_path):
+    assert main([*argv, "--seeds", "1", "--workers", "1", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_compare_reports_a_tree_syntax_error_with_file_line_and_column(capsys, tmp_path):
+    bad = tmp_path / "bad.bt"
+    bad.write_text("reactive_sequence(follow_route,\n  oops(")
+    assert main(["--trees", str(bad), "--scenarios", "scenario1", "--seeds", "1",
+                 "--workers", "2", "--out", str(tmp_path)]) == 2
+    assert f"{bad}:2:3: expected a node kind" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("flag,value", [("--seeds", "0"), ("--first-seed", "-1"),
+                                        ("--heldout", "-2"), ("--workers", "-1"),
+                                        ("--heldout-seeds", "0")])
+def test_compare_refuses_bad_counts_at_the_command_line(flag, value, capsys):
+    with pytest.raises(SystemExit) as info:
+        main([flag, value])
+    assert info.value.code == 2 and f"argument {flag}: expected at least" in capsys.readouterr().err
