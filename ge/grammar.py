@@ -355,4 +355,6 @@ def load_grammar(path: str | Path) -> Grammar:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise GrammarError(f"{p}: cannot read grammar file ({exc.strerror})") from exc
+    except UnicodeDecodeError as exc:
+        raise GrammarError(f"{p}: not UTF-8 text (byte {exc.start}: {exc.reason})") from exc
     return parse_grammar(text, str(p))

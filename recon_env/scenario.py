@@ -437,7 +437,11 @@ def load_scenario(name_or_path: str | Path | Scenario) -> Scenario:
         if not path.is_file():
             raise ScenarioError(f"{path}: no such scenario file, and not a built-in scenario "
                                 f"(built-ins: {', '.join(list_scenarios())})")
-        source, raw = str(path), path.read_text(encoding="utf-8")
+        try:
+            source, raw = str(path), path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ScenarioError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason})") \
+                from exc
     try:
         data = tomllib.loads(raw)
     except tomllib.TOMLDecodeError as exc:

@@ -1,5 +1,6 @@
-"""Every exception class of the project survives a pickle round trip (they cross process pools:
-an unpicklable one turns a user's mistake into BrokenProcessPool)."""
+"""The project's errors: every exception class survives a pickle round trip (they cross process
+pools: an unpicklable one turns a user's mistake into BrokenProcessPool), and a file that is
+not UTF-8 gives the project's error naming it, not UnicodeDecodeError."""
 
 from __future__ import annotations
 
@@ -49,3 +50,18 @@ def test_round_trip(cls):
     assert type(again) is cls and str(again) == str(error) and again.args == error.args
     if cls.__name__ == "TreeSyntaxError":
         assert (again.source, again.line, again.column) == ("t.bt", 3, 7)
+
+
+@pytest.mark.parametrize("loader,error", [
+    ("recon_env.scenario:load_scenario", "ScenarioError"),
+    ("ge.grammar:load_grammar", "GrammarError"),
+    ("ge.config:load_config", "ConfigError"),
+    ("recon_env.generator:load_distribution", "ScenarioError"),
+])
+def test_non_utf8_files_give_the_projects_error_naming_the_file(loader, error, tmp_path):
+    module, _, name = loader.partition(":")
+    path = tmp_path / ("bad.bnf" if "grammar" in loader else "bad.toml")
+    path.write_bytes(b'name = "caf\xe9"\n')
+    with pytest.raises(Exception) as info:
+        getattr(importlib.import_module(module), name)(path)
+    assert type(info.value).__name__ == error and f"{path}: not UTF-8" in str(info.value)
