@@ -27,6 +27,8 @@ from ge.operators import CROSSOVERS, MUTATIONS
 from ge.selection import SELECTIONS, TIE_BREAKS
 
 PACKAGE_DIR = Path(__file__).parent
+MAX_COUNT = 1_000_000  # population and generations beyond this are a typo, not a run
+MAX_CODON = 2**31 - 1  # codons are drawn as 32-bit ints
 
 
 @dataclass(frozen=True)
@@ -218,17 +220,23 @@ def validate(cfg: RunConfig) -> RunConfig:
     """Range and choice checks across sections; returns ``cfg`` or raises ConfigError."""
     p = cfg.path
     r, g, i, v, s, e = cfg.run, cfg.grammar, cfg.init, cfg.variation, cfg.selection, cfg.evaluation
-    check(r.population >= 2, p, "[run] population", ">= 2", r.population)
-    check(r.generations >= 0, p, "[run] generations", ">= 0", r.generations)
+    check(r.seed >= 0, p, "[run] seed", ">= 0", r.seed)
+    check(2 <= r.population <= MAX_COUNT, p, "[run] population", f"in [2, {MAX_COUNT}]",
+          r.population)
+    check(0 <= r.generations <= MAX_COUNT, p, "[run] generations", f"in [0, {MAX_COUNT}]",
+          r.generations)
+    check(bool(r.out.strip()), p, "[run] out", "a folder path", r.out)
     check(r.workers >= 0, p, "[run] workers", ">= 0", r.workers)
     one_of(p, "[run] executor", r.executor, ("process", "serial", "ray"))
     check(r.checkpoint_every >= 0, p, "[run] checkpoint_every", ">= 0", r.checkpoint_every)
     check(bool(g.file), p, "[grammar] file", "a .bnf path or grammar name", g.file)
     check(g.wraps >= 0, p, "[grammar] wraps", ">= 0", g.wraps)
     check(g.max_depth >= 1, p, "[grammar] max_depth", ">= 1", g.max_depth)
-    check(g.codon_size >= 2, p, "[grammar] codon_size", ">= 2", g.codon_size)
+    check(2 <= g.codon_size <= MAX_CODON, p, "[grammar] codon_size", f"in [2, {MAX_CODON}]",
+          g.codon_size)
     one_of(p, "[init] method", i.method, METHODS)
-    check(0 <= i.tail_ratio, p, "[init] tail_ratio", ">= 0", i.tail_ratio)
+    check(0 <= i.tail_ratio <= 100, p, "[init] tail_ratio", "a number in [0, 100]",
+          i.tail_ratio)
     check(i.max_depth <= g.max_depth, p, "[init] max_depth", f"<= [grammar] max_depth "
            f"({g.max_depth})", i.max_depth)
     one_of(p, "[variation] crossover", v.crossover, tuple(CROSSOVERS))

@@ -89,6 +89,12 @@ kind = "santafe"
           "evaluation": {
             "episodes": 2, "validation_episodes": 200}}, "the highest seed used is, got 1099"),
         ({"evaluation": {"validation_top": 0}}, "[evaluation] validation_top must be >= 1"),
+        ({"run": {"seed": -1}}, "c.toml: [run] seed must be >= 0, got -1"),
+        ({"run": {"out": ""}}, "[run] out must be a folder path"),
+        ({"run": {"generations": 10**9}}, "[run] generations must be in [0, 1000000]"),
+        ({"init": {"tail_ratio": float("inf")}}, "[init] tail_ratio must be a number in [0, 100]"),
+        ({"grammar": {"file": "santafe", "codon_size": 10**12}},
+         "[grammar] codon_size must be in [2, 2147483647]"),
     ],
 )
 def test_bad_config_names_file_and_key(data, needle):
