@@ -60,7 +60,7 @@ kind = "santafe"
         ({"bogus": {}}, "c.toml: unknown table [bogus]"),
         ({"run": {"population": "many"}}, "c.toml: [run] population: expected int, got 'many'"),
         ({"run": {"population": True}}, "[run] population: expected int"),
-        ({"run": {"population": 1}}, "c.toml: [run] population must be >= 2"),
+        ({"run": {"population": 1}}, "c.toml: [run] population must be in [2, 1000000]"),
         ({"variation": {"crossover_prob": 1.5}}, "[variation] crossover_prob must be in [0, 1]"),
         ({"variation": {"crossover": "two_point"}}, "[variation] crossover must be one of"),
         ({"selection": {"elitism": 100}}, "[selection] elitism must be in [0, population=100)"),
@@ -153,5 +153,5 @@ def test_set_option_overrides_before_validation():
         load_config("santafe", ("seed=3",))
     with pytest.raises(ConfigError, match="is not TOML"):
         load_config("santafe", ("run.seed=three",))
-    with pytest.raises(ConfigError, match=r"\[run\] population must be >= 2"):
+    with pytest.raises(ConfigError, match=r"\[run\] population must be in \[2, 1000000\]"):
         load_config("santafe", ("run.population=1",))
