@@ -123,9 +123,9 @@ class ReconEnv(gym.Env):
             self.world, render_mode, self.metadata["render_fps"])
         self._ended = True
 
-    def reset(self, *, seed: int | None = None,
-              options: dict[str, Any] | None = None) -> tuple[dict, dict]:
-        super().reset(seed=seed)
+    def reset(self, *, seed: Any = None,  # int | None; typed Any so that the compiled module
+              options: dict[str, Any] | None = None) -> tuple[dict, dict]:  # coerces nothing
+        super().reset(seed=seed)  # gymnasium.utils.seeding's checks, on both paths
         self.world.reset(self.np_random)
         self._ended = False
         if self.renderer is not None:

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
+from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
@@ -91,7 +92,7 @@ class ReconParallelEnv(ParallelEnv):
 
     def reset(self, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[dict, dict]:
-        self.world.reset(np.random.default_rng(seed))
+        self.world.reset(seeding.np_random(seed)[0])  # Recon-v0's seeding and its errors
         self.agents = list(self.possible_agents)
         if self.renderer is not None:
             self.renderer.reset()

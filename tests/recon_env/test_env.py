@@ -144,3 +144,25 @@ def test_bad_constructor_arguments():
         gym.make("Recon-v0", flight_model="xplane")
     with pytest.raises(recon_env.ScenarioError, match="built-in"):
         gym.make("Recon-v0", scenario="no_such_scenario")
+
+
+@pytest.mark.parametrize("seed", [3.9, -1, "3", np.int64(3)])
+def test_bad_seeds_are_refused_as_gymnasium_refuses_them_on_both_envs(seed):
+    import gymnasium
+
+    import recon_env
+
+    with pytest.raises(gymnasium.error.Error, match="Seed must be"):
+        gymnasium.make("Recon-v0").unwrapped.reset(seed=seed)
+    with pytest.raises(gymnasium.error.Error, match="Seed must be"):
+        recon_env.parallel_env(scenario="scenario4").reset(seed=seed)
+
+
+def test_the_team_env_seeds_as_before():
+    import recon_env
+
+    a, b = recon_env.parallel_env(scenario="scenario4"), recon_env.parallel_env(
+        scenario="scenario4")
+    a.reset(seed=5)
+    b.world.reset(np.random.default_rng(5))
+    assert a.world.target == b.world.target
