@@ -122,9 +122,11 @@ class ReconEnv(gym.Env):
         self.renderer = None if render_mode is None else Renderer(
             self.world, render_mode, self.metadata["render_fps"])
         self._ended = True
+        self._closed = False
 
     def reset(self, *, seed: Any = None,  # int | None; typed Any so that the compiled module
               options: dict[str, Any] | None = None) -> tuple[dict, dict]:  # coerces nothing
+        self._check_open("reset")
         super().reset(seed=seed)  # gymnasium.utils.seeding's checks, on both paths
         self.world.reset(self.np_random)
         self._ended = False
@@ -133,6 +135,7 @@ class ReconEnv(gym.Env):
         return self._obs(), {"sim_time": 0.0}
 
     def step(self, action: Any) -> tuple[dict, float, bool, bool, dict]:
+        self._check_open("step")
         if self._ended:
             raise RuntimeError("step() called before reset() or after the episode ended")
         if self.action_mode == "behaviour":
@@ -159,8 +162,9 @@ class ReconEnv(gym.Env):
 
     def _setpoint(self, action: Any) -> tuple[int, int, int, Setpoint]:
         try:
-            a = np.asarray(action, dtype=np.float64)
-            ok = a.shape == (5,) and bool(np.all(np.isfinite(a))) and \
+            ok = not np.iscomplexobj(np.asarray(action))  # float64 would drop the imaginary part
+            a = np.asarray(action, dtype=np.float64) if ok else None
+            ok = ok and a.shape == (5,) and bool(np.all(np.isfinite(a))) and \
                 bool(np.all(np.abs(a) <= 1.0))
         except (TypeError, ValueError):
             ok = False
@@ -183,7 +187,15 @@ class ReconEnv(gym.Env):
             return None
         return self.renderer.render()
 
+    def _check_open(self, call: str) -> None:
+        if self._closed:
+            raise gym.error.ClosedEnvironmentError(f"Recon-v0: {call}() after close()")
+
     def close(self) -> None:
+        """Release the renderer and the flight model; closing twice is harmless."""
+        if self._closed:
+            return
+        self._closed = True
         if self.renderer is not None:
             self.renderer.close()
         self.world.flight.close()

@@ -21,8 +21,10 @@ Both this env and Recon-v0 are thin fronts over one :class:`~recon_env.world.Wor
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
+import gymnasium
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import seeding
@@ -79,6 +81,7 @@ class ReconParallelEnv(ParallelEnv):
         self._vocab = {"blue": Vocabulary(), "red": RedVocabulary()}
         self.renderer = None if render_mode is None else Renderer(
             self.world, render_mode, self.metadata["render_fps"])
+        self._closed = False
 
     def observation_space(self, agent: str) -> spaces.Space:
         return self._obs_spaces[agent]
@@ -92,6 +95,7 @@ class ReconParallelEnv(ParallelEnv):
 
     def reset(self, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[dict, dict]:
+        self._check_open("reset")
         self.world.reset(seeding.np_random(seed)[0])  # Recon-v0's seeding and its errors
         self.agents = list(self.possible_agents)
         if self.renderer is not None:
@@ -100,6 +104,10 @@ class ReconParallelEnv(ParallelEnv):
                 {a: {"sim_time": 0.0} for a in self.agents})
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        self._check_open("step")
+        if not isinstance(actions, Mapping):
+            raise InvalidActionError(f"actions must be a dict of agent name -> action, got "
+                                     f"{type(actions).__name__}")
         if not self.agents:
             raise RuntimeError("step() called before reset() or after the episode ended")
         unknown = sorted(set(actions) - set(self.agents))
@@ -159,7 +167,16 @@ class ReconParallelEnv(ParallelEnv):
         render_mode."""
         return None if self.renderer is None else self.renderer.render()
 
+    def _check_open(self, call: str) -> None:
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError(f"recon parallel env: {call}() after "
+                                                         f"close()")
+
     def close(self) -> None:
+        """Release the renderer and the flight models; closing twice is harmless."""
+        if self._closed:
+            return
+        self._closed = True
         if self.renderer is not None:
             self.renderer.close()
         for b in self.world.blues:

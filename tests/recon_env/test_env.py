@@ -166,3 +166,41 @@ def test_the_team_env_seeds_as_before():
     a.reset(seed=5)
     b.world.reset(np.random.default_rng(5))
     assert a.world.target == b.world.target
+
+
+@pytest.mark.parametrize("flight_model", ["kinematic", "jsbsim"])
+def test_a_closed_env_says_so_and_closes_twice_quietly(flight_model):
+    import gymnasium
+
+    import recon_env
+
+    env = gymnasium.make("Recon-v0", flight_model=flight_model).unwrapped
+    env.reset(seed=0)
+    env.close()
+    env.close()
+    for call in (lambda: env.reset(seed=0), lambda: env.step(np.array([0, 0, 0]))):
+        with pytest.raises(gymnasium.error.ClosedEnvironmentError, match="after close"):
+            call()
+    team = recon_env.parallel_env(scenario="scenario4", flight_model=flight_model)
+    team.reset(seed=0)
+    team.close()
+    team.close()
+    with pytest.raises(gymnasium.error.ClosedEnvironmentError, match="after close"):
+        team.reset(seed=0)
+
+
+def test_complex_setpoints_and_non_dict_team_actions_are_refused():
+    import gymnasium
+
+    import recon_env
+    from recon_env import InvalidActionError
+
+    env = gymnasium.make("Recon-v0", action_mode="setpoint").unwrapped
+    env.reset(seed=0)
+    with pytest.raises(InvalidActionError, match="setpoint action must be 5 finite numbers"):
+        env.step(np.array([0.1 + 0.5j, 0, 0, 0, 0]))
+    team = recon_env.parallel_env(scenario="scenario4")
+    team.reset(seed=0)
+    for bad in ([1, 2], None):
+        with pytest.raises(InvalidActionError, match="actions must be a dict"):
+            team.step(bad)
