@@ -367,17 +367,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--suite", nargs="?", const=SUITE_CURRENT, metavar="VERSION",
                     help=f"fly the out-of-family suite (default version {SUITE_CURRENT}), a row "
                          "per file and one pooling them; for reports only, never for choosing")
-    ap.add_argument("--seeds", type=_at_least(1), default=30,
+    ap.add_argument("--seeds", type=at_least(1), default=30,
                     help="episodes per cell: seeds 0..N-1")
-    ap.add_argument("--first-seed", type=_at_least(0), default=0)
+    ap.add_argument("--first-seed", type=at_least(0), default=0)
     ap.add_argument("--flight-models", nargs="+", default=["kinematic"],
                     choices=recon_env.flight.FLIGHT_MODELS)
-    ap.add_argument("--heldout", type=_at_least(0), default=0,
+    ap.add_argument("--heldout", type=at_least(0), default=0,
                     help="held-out variants per scenario")
-    ap.add_argument("--heldout-seeds", type=_at_least(1),
+    ap.add_argument("--heldout-seeds", type=at_least(1),
                     help="episodes per held-out variant: seeds from --first-seed (default: "
                          "--seeds)")
-    ap.add_argument("--workers", type=_at_least(0), default=0,
+    ap.add_argument("--workers", type=at_least(0), default=0,
                     help="worker processes (0, the default: one per CPU, like ge's workers = 0)")
     ap.add_argument("--out", type=Path, default=Path("results/compare"))
     args = ap.parse_args(argv)
@@ -389,7 +389,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
 
 
-def _at_least(low: int) -> Callable[[str], int]:
+def at_least(low: int) -> Callable[[str], int]:
+    """An argparse type: a whole number of at least ``low`` (argparse names the flag)."""
     def parse(text: str) -> int:
         try:
             value = int(text)

@@ -24,7 +24,7 @@ import gymnasium as gym
 from PIL import Image
 
 import bt
-from baselines.compare import load_entry
+from baselines.compare import at_least, load_entry
 from recon_env.flight import FLIGHT_MODELS
 from recon_env.mission import MissionRecord
 from recon_env.render import MapRenderer
@@ -161,21 +161,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--tree", required=True,
                         help="tree file (bt text), shipped baseline name or ge run folder")
     parser.add_argument("--scenario", required=True, help="built-in scenario name or TOML path")
-    parser.add_argument("--seed", type=int, required=True)
+    parser.add_argument("--seed", type=at_least(0), required=True)
     parser.add_argument("--flight-model", choices=FLIGHT_MODELS, default="kinematic")
     parser.add_argument("--out", required=True, help="folder for the PNG, GIF and ACMI files")
-    parser.add_argument("--gif-frames", type=int, default=80,
+    parser.add_argument("--gif-frames", type=at_least(1), default=80,
                         help="most frames in the GIF (default 80)")
     parser.add_argument("--hide-true-target", action="store_true",
                         help="draw the target only once detected (default: mark its true "
                              "position from the start)")
     args = parser.parse_args(argv)
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        print(f"error: --out {args.out}: is a file, not a folder", file=sys.stderr)
+        return 2
     try:
         result = replay(args.tree, args.scenario, args.seed, args.out, args.flight_model,
                         args.gif_frames, not args.hide_true_target)
     except (bt.TreeSyntaxError, bt.BindError, bt.TreeStructureError, ScenarioError,
             FileNotFoundError, ValueError) as error:
         print(f"error: {error}", file=sys.stderr)
+        return 2
+    except OSError as error:
+        print(f"error: {error.filename or args.out}: {error.strerror}", file=sys.stderr)
         return 2
     print(summary_text(result.mission))
     for kind in ("png", "gif", "acmi", "tree_dot", "tree_png"):

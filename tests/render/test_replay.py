@@ -81,3 +81,17 @@ def test_summary_names_the_site_guarding_the_target():
     assert "target inside the engagement ring of sam-extra" in summary_text(mission)
     mission = play(load_entry("baseline"), load_scenario("scenario1~100"), "kinematic", 101)
     assert "engagement ring" not in summary_text(mission)
+
+
+def test_replay_cli_refuses_bad_seeds_and_an_out_that_is_a_file(tmp_path, capsys):
+    from baselines.replay import main
+
+    with pytest.raises(SystemExit) as info:
+        main(["--tree", "baseline", "--scenario", "scenario1", "--seed", "-1", "--out", "x"])
+    assert info.value.code == 2 and "--seed: expected at least 0" in capsys.readouterr().err
+    target = tmp_path / "file.txt"
+    target.write_text("keep me")
+    assert main(["--tree", "baseline", "--scenario", "scenario1", "--seed", "0",
+                 "--out", str(target)]) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
+    assert target.read_text() == "keep me"
