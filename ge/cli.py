@@ -31,7 +31,11 @@ from ge.run import describe_run, run_evolution
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m ge", description=__doc__)
+    name = Path(sys.argv[0]).name
+    parser = argparse.ArgumentParser(
+        prog=name if name == "recon-evolve" else "python -m ge",
+        description=__doc__.replace("``", ""),  # plain text, not reStructuredText
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     evolve = sub.add_parser("evolve", help="run an evolution from a TOML config")
     source = evolve.add_mutually_exclusive_group(required=True)

@@ -97,3 +97,13 @@ def test_describe_trims_a_finished_run_again(tmp_path, capsys):
 def test_describe_names_a_folder_that_is_not_a_finished_run(tmp_path, capsys):
     assert main(["describe", str(tmp_path)]) == 2
     assert f"{tmp_path}: a finished run folder needs summary.json" in capsys.readouterr().err
+
+
+def test_help_names_the_command_it_was_called_by_and_shows_no_rst(monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setattr(sys, "argv", ["/usr/bin/recon-evolve", "--help"])
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    assert out.startswith("usage: recon-evolve") and "``" not in out
