@@ -16,11 +16,13 @@ forms; anything without a bt twin (SubTree, Script, blackboard ports, ...) is a
 
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from xml.parsers import expat
 
 from bt.nodes import KINDS, LEAF, Node, TreeStructureError
+from bt.text import MAX_DEPTH
 from bt.vocabulary import Vocabulary, leaf_kind
 
 __all__ = ["MAIN_TREE", "TreeXmlError", "from_xml", "to_xml"]
@@ -41,6 +43,12 @@ _NOT_SUPPORTED = frozenset({
 
 class TreeXmlError(ValueError):
     """Bad or unsupported BT.CPP XML; the message names source and line."""
+
+
+# BT.CPP v4's pre/post-condition scripts: refused, since dropping them changes behaviour
+_SCRIPTED_CONDITIONS = frozenset({"_skipIf", "_successIf", "_failureIf", "_while", "_onSuccess",
+                                  "_onFailure", "_onHalted", "_post"})
+_INTEGER = re.compile(r"[-+]?[0-9]+")
 
 
 def to_xml(tree: Node, vocabulary: Vocabulary, tree_id: str = MAIN_TREE) -> str:
@@ -92,6 +100,9 @@ def _read(text: str, source: str) -> _El:
 
     def start(tag: str, attrs: dict[str, str]) -> None:
         el = _El(tag, attrs, parser.CurrentLineNumber, parser.CurrentColumnNumber + 1)
+        if len(stack) - 3 > MAX_DEPTH:  # document, <root>, <BehaviorTree>, then tree nodes
+            raise TreeXmlError(f"{source}:{el.line}:{el.column}: <{tag}>: expected nesting at "
+                               f"most {MAX_DEPTH} deep (as the text form), found deeper")
         stack[-1].children.append(el)
         stack.append(el)
 
@@ -118,7 +129,12 @@ def from_xml(text: str, source: str = "<xml>") -> Node:
         raise fail(root, "expected <root> as the document element")
     if root.attrs.get("BTCPP_format") != "4":
         raise fail(root, f"expected BTCPP_format=\"4\", found {root.attrs.get('BTCPP_format')!r}")
-    trees = {t.attrs.get("ID", ""): t for t in root.children if t.tag == "BehaviorTree"}
+    trees: dict[str, _El] = {}
+    for t in root.children:
+        if t.tag == "BehaviorTree":
+            if t.attrs.get("ID", "") in trees:
+                raise fail(t, f"a second <BehaviorTree> with ID {t.attrs.get('ID', '')!r}")
+            trees[t.attrs.get("ID", "")] = t
     main = root.attrs.get("main_tree_to_execute")
     if main is None and len(trees) == 1:
         main = next(iter(trees))
@@ -137,6 +153,11 @@ def from_xml(text: str, source: str = "<xml>") -> Node:
             tag = attrs.pop("ID")
             if el.tag in ("Action", "Condition") and (tag in _TAG_TO_KIND or el.children):
                 raise fail(el, f"expected a leaf ID, found {tag!r}")
+        scripted = sorted(set(attrs) & _SCRIPTED_CONDITIONS)
+        if scripted:
+            raise fail(el, f"pre/post-condition attribute(s) {', '.join(scripted)} are not "
+                           f"supported (bt has no scripting language); the tree would behave "
+                           f"differently without them")
         attrs = {k: v for k, v in attrs.items() if k != "name" and not k.startswith("_")}
         if tag in _NOT_SUPPORTED:
             raise fail(el, f"BT.CPP node {tag!r} has no bt twin (bt node kinds: "
@@ -162,10 +183,9 @@ def from_xml(text: str, source: str = "<xml>") -> Node:
                     raise fail(el, f"expected port {p.xml}=")
                 params.append((p.name, p.default))
                 continue
-            try:
-                params.append((p.name, int(raw)))
-            except ValueError:
-                raise fail(el, f"expected an integer literal for {p.xml}, found {raw!r}") from None
+            if not _INTEGER.fullmatch(raw):  # int() would also take 1_000 and non-ASCII digits
+                raise fail(el, f"expected an integer literal for {p.xml}, found {raw!r}")
+            params.append((p.name, int(raw)))
         if attrs:
             raise fail(el, f"unexpected port(s) {sorted(attrs)}")
         try:

@@ -71,3 +71,29 @@ def test_import_errors_name_line_and_problem(text, match):
 def test_export_rejects_unknown_leaves(vocab):
     with pytest.raises(bt.BindError, match="unknown leaf 'zz'"):
         to_xml(bt.parse("sequence(c1, zz)"), vocab)
+
+
+def _doc(body: str, extra: str = "") -> str:
+    return (f'<root BTCPP_format="4" main_tree_to_execute="MainTree">'
+            f'<BehaviorTree ID="MainTree">{body}</BehaviorTree>{extra}</root>')
+
+
+def test_xml_nesting_is_limited_like_the_text_form():
+    from bt.text import MAX_DEPTH
+
+    deep = "<Inverter>" * (MAX_DEPTH + 5) + "<a/>" + "</Inverter>" * (MAX_DEPTH + 5)
+    with pytest.raises(TreeXmlError, match=f"nesting at most {MAX_DEPTH} deep"):
+        from_xml(_doc(deep), "deep.xml")
+    very_deep = "<Inverter>" * 1200 + "<a/>" + "</Inverter>" * 1200
+    with pytest.raises(TreeXmlError, match="nesting"):  # not RecursionError
+        from_xml(_doc(very_deep), "deeper.xml")
+
+
+def test_xml_refuses_a_second_tree_of_one_id_and_loose_integers_and_scripts():
+    with pytest.raises(TreeXmlError, match="a second <BehaviorTree> with ID 'MainTree'"):
+        from_xml(_doc("<a/>", '<BehaviorTree ID="MainTree"><b/></BehaviorTree>'), "two.xml")
+    for raw in ("1_000", "\u0661\u0662"):
+        with pytest.raises(TreeXmlError, match="expected an integer literal"):
+            from_xml(_doc(f'<Repeat num_cycles="{raw}"><a/></Repeat>'), "n.xml")
+    with pytest.raises(TreeXmlError, match="_skipIf are not supported"):
+        from_xml(_doc('<Sequence _skipIf="x == 1"><a/></Sequence>'), "s.xml")
