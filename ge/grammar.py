@@ -272,6 +272,18 @@ def _split_alternatives(text: str, source: str, line: int) -> list[str]:
     return parts
 
 
+def _expand_range(text: str, source: str, line: int) -> list[tuple[Symbol, ...]]:
+    """PonyGE2's ``GE_RANGE:N`` (the alternatives "0" .. "N-1"), else the one alternative."""
+    bare = text.strip()
+    if not bare.startswith("GE_RANGE:"):
+        return [_parse_alternative(text, source, line)]
+    count = bare.removeprefix("GE_RANGE:")
+    if not (count.isascii() and count.isdigit() and int(count) >= 1):
+        raise GrammarError(f"{source}:{line}: only GE_RANGE:N with N a whole number >= 1 is "
+                           f"supported (PonyGE2's GE_RANGE:dataset_* needs its data), got {bare!r}")
+    return [(Symbol(str(i), True),) for i in range(int(count))]
+
+
 def _parse_alternative(text: str, source: str, line: int) -> tuple[Symbol, ...]:
     text = text.strip()
     if not text:
@@ -314,6 +326,8 @@ def parse_grammar(text: str, source: str = "<string>") -> Grammar:
     """Parse BNF ``text`` into a :class:`Grammar`; ``source`` names it in error messages."""
     rules: dict[str, Rule] = {}
     current: Rule | None = None
+    continued = False  # the previous line ended with '|': this one goes on with alternatives
+    continued_line = 0
     for number, raw in enumerate(text.splitlines(), start=1):
         stripped = raw.strip()
         if not stripped or stripped.startswith("#"):
@@ -321,14 +335,19 @@ def parse_grammar(text: str, source: str = "<string>") -> Grammar:
         match = _RULE_DEF.match(raw)
         if match:
             name, body = match.group(1), match.group(2)
+            if continued:
+                raise GrammarError(f"{source}:{number}: the line before ends with '|', so an "
+                                   f"alternative was expected here, got a new rule <{name}>")
             if name in rules:
                 raise GrammarError(
                     f"{source}:{number}: rule <{name}> is defined twice (first on line "
                     f"{rules[name].line}); join the alternatives with '|'"
                 )
             current = rules[name] = Rule(name, number)
-        elif stripped.startswith("|") and current is not None:
+        elif stripped.startswith("|") and current is not None and not continued:
             body = stripped[1:]
+        elif continued and current is not None:
+            body = stripped  # PonyGE2's style: '|' at the end of the line before
         else:
             raise GrammarError(
                 f"{source}:{number}: expected '<rule> ::= ...' or a continuation line starting "
@@ -336,8 +355,17 @@ def parse_grammar(text: str, source: str = "<string>") -> Grammar:
             )
         if match and not body.strip():
             continue  # the alternatives follow on '|' lines
-        for alt in _split_alternatives(body, source, number):
-            current.productions.append(Production(_parse_alternative(alt, source, number), number))
+        alternatives = _split_alternatives(body, source, number)
+        continued = len(alternatives) > 1 and not alternatives[-1].strip()
+        if continued:
+            alternatives.pop()
+            continued_line = number
+        for alt in alternatives:
+            for symbols in _expand_range(alt, source, number):
+                current.productions.append(Production(symbols, number))
+    if continued:
+        raise GrammarError(f"{source}:{continued_line}: empty alternative after the last '|' "
+                           f"(no line follows it; write \"\" for an empty string)")
     if not rules:
         raise GrammarError(f"{source}: no rules found")
     for rule in rules.values():

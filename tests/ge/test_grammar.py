@@ -1,5 +1,7 @@
 """Grammar parsing and analysis: rule properties, format details, errors with line numbers."""
 
+import re
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -85,3 +87,34 @@ def test_arbitrary_text_parses_or_raises_grammar_error(text):
         assert str(exc).startswith("fuzz.bnf")
     else:
         assert g.start.min_depth >= 1
+
+
+# PonyGE2's own published example grammars are written in this style (a rule's alternatives
+# over several lines, each but the last ending with '|', GE_RANGE for integer constants).
+PONYGE2_STYLE = """
+<e>  ::= <e><o><e> |
+         <v> |
+         (<e>)
+<o>  ::= + | - |
+         * | /
+<v>  ::= x | <c>
+<c>  ::= GE_RANGE:4
+"""
+
+
+def test_pony_ge2_style_continuations_and_ge_range():
+    g = parse_grammar(PONYGE2_STYLE, "pony.bnf")
+    assert len(g.rules["e"].productions) == 3 and len(g.rules["o"].productions) == 4
+    assert [p.symbols[0].text for p in g.rules["c"].productions] == ["0", "1", "2", "3"]
+    assert [p.line for p in g.rules["o"].productions] == [5, 5, 6, 6]
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("<e> ::= a |\n<f> ::= b\n", "pony.bnf:2: the line before ends with '|'"),
+    ("<e> ::= a\n   b\n", "pony.bnf:2: expected '<rule> ::= ...'"),
+    ("<e> ::= GE_RANGE:dataset_n_vars\n", "pony.bnf:1: only GE_RANGE:N"),
+    ("<e> ::= a |\n  b |\n", "pony.bnf:2: empty alternative after the last '|'"),
+])
+def test_pony_ge2_style_errors_point_at_the_wrong_line(text, needle):
+    with pytest.raises(GrammarError, match=re.escape(needle)):
+        parse_grammar(text, "pony.bnf")
