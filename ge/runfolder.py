@@ -19,6 +19,8 @@ import socket
 from dataclasses import dataclass
 from pathlib import Path
 
+import psutil
+
 from ge.errors import GEError
 
 LOCK = ".lock"
@@ -53,16 +55,6 @@ def _owner() -> dict[str, object]:
     return {"host": socket.gethostname(), "pid": os.getpid()}
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def _lock(out: Path) -> None:
     path = out / LOCK
     for _ in range(2):
@@ -74,7 +66,7 @@ def _lock(out: Path) -> None:
             except (OSError, ValueError):
                 held = {}
             here = held.get("host") == socket.gethostname()
-            if here and isinstance(held.get("pid"), int) and not _alive(held["pid"]):
+            if here and isinstance(held.get("pid"), int) and not psutil.pid_exists(held["pid"]):
                 path.unlink(missing_ok=True)  # stale: its process is gone
                 continue
             raise RunFolderError(f"{out}: another run holds it (lock {path}: host "

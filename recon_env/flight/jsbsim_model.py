@@ -39,6 +39,7 @@ from importlib import resources
 from pathlib import Path
 
 import jsbsim
+import psutil
 
 from recon_env.flight.base import AircraftState, Setpoint, StartState
 from recon_env.geometry import LocalFrame, ecef_m
@@ -89,16 +90,6 @@ def _cache_root() -> Path:
     return Path(base) / "recon_env"
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def scratch_dir(cache_root: Path | None = None) -> Path:
     """A new per-process folder under ``<cache>/scratch`` (named ``HOST-PID-...``) for the
     initial-conditions file; the folders of processes of this host that are gone (a SIGKILL
@@ -108,7 +99,8 @@ def scratch_dir(cache_root: Path | None = None) -> Path:
     host = socket.gethostname()
     for folder in root.iterdir():
         owner, _, pid = folder.name.rpartition("-")[0].rpartition("-")  # HOST-PID-random
-        if owner == host and pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+        gone = pid.isdigit() and int(pid) != os.getpid() and not psutil.pid_exists(int(pid))
+        if owner == host and gone:
             shutil.rmtree(folder, ignore_errors=True)
     return Path(tempfile.mkdtemp(prefix=f"{host}-{os.getpid()}-", dir=root))
 
