@@ -137,6 +137,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except GEError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a full or read-only disk under the output folder
+        print(f"error: {exc.filename or cfg.run.out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"\ninterrupted: {_resumable(cfg.run.out)}", file=sys.stderr)
         return 130

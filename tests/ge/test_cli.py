@@ -107,3 +107,26 @@ def test_help_names_the_command_it_was_called_by_and_shows_no_rst(monkeypatch, c
         main(["--help"])
     out = capsys.readouterr().out
     assert out.startswith("usage: recon-evolve") and "``" not in out
+
+
+def test_an_out_that_is_a_file_or_unwritable_is_one_line(tmp_path, capsys):
+    import os
+
+    target = tmp_path / "file"
+    target.write_text("keep")
+    assert main(["evolve", "--config", "santafe", "--out", str(target), "--quiet",
+                 "--generations", "1"]) == 2
+    assert "is a file, not an output folder" in capsys.readouterr().err
+    assert target.read_text() == "keep"
+    locked = tmp_path / "ro"
+    locked.mkdir()
+    os.chmod(locked, 0o500)
+    try:
+        if os.access(locked, os.W_OK):  # root writes anyway: nothing to test here
+            return
+        assert main(["evolve", "--config", "santafe", "--out", str(locked / "run"), "--quiet",
+                     "--generations", "1"]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error: ") and "Permission denied" in err and err.count("\n") == 1
+    finally:
+        os.chmod(locked, 0o700)
