@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -379,7 +380,13 @@ class Renderer:
         if mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected one of {RENDER_MODES}, got {mode!r}")
         self.mode = mode
-        self.window = HumanWindow(fps) if mode == "human" else None
+        self.window = None
+        if mode == "human":
+            try:
+                self.window = HumanWindow(fps)
+            except DisplayUnavailableError as exc:  # headless: draw off-screen, say so once
+                warnings.warn(f"{exc}; drawing off-screen instead", RuntimeWarning,
+                              stacklevel=4)
         self.map = MapRenderer(world)
 
     def reset(self) -> None:
@@ -394,9 +401,10 @@ class Renderer:
 
     def render(self) -> np.ndarray | None:
         frame = self.map.frame()
-        if self.window is None:
+        if self.mode != "human":
             return frame
-        self.window.show(frame)
+        if self.window is not None:
+            self.window.show(frame)
         return None
 
     def close(self) -> None:

@@ -38,8 +38,8 @@ def test_rgb_array_frame_shape_and_metadata():
 
 
 def test_external_checkers_accept_the_rendering_envs():
-    """Gymnasium's env and render checkers on rgb_array (its loop over every declared mode
-    would also build "human", which needs a display), PettingZoo's parallel API test."""
+    """Gymnasium's env and render checkers on rgb_array, PettingZoo's parallel API test (the
+    default check_env, which also builds "human", is the test below)."""
     env = gym.make("Recon-v0", scenario="scenario3", render_mode="rgb_array")
     check_env(env.unwrapped, skip_render_check=True)
     env.reset(seed=0)
@@ -143,12 +143,24 @@ def test_map_size_is_validated():
         MapRenderer(env.unwrapped.world, width=50, height=640)
 
 
-def test_human_mode_without_display_raises_a_clear_error(monkeypatch):
+def test_human_mode_without_display_warns_and_draws_off_screen(monkeypatch):
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     monkeypatch.setattr("sys.platform", "linux")
+    with pytest.warns(RuntimeWarning, match="needs a display .* drawing off-screen"):
+        env = gym.make("Recon-v0", render_mode="human")
+    env.reset(seed=0)
+    env.step(np.array([1, 0, 0]))
+    assert env.render() is None  # human mode returns nothing, as Gymnasium expects
     with pytest.raises(DisplayUnavailableError, match="rgb_array"):
-        gym.make("Recon-v0", render_mode="human")
+        HumanWindow(4)
+
+
+def test_gymnasiums_checker_with_its_defaults_passes_headless(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.warns(RuntimeWarning, match="drawing off-screen"):
+        check_env(gym.make("Recon-v0", render_mode="rgb_array").unwrapped)
 
 
 def test_human_mode_with_a_non_interactive_backend_raises(monkeypatch):
