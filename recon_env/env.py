@@ -1,63 +1,7 @@
 """Recon-v0: an airborne reconnaissance mission among ground and airborne threats.
 
-## Description
-An agent aircraft takes off from home base, follows a waypoint route to a search area, finds
-and classifies a ground target hidden in it, reports it to base over a comms link, and comes
-home before its fuel runs out. Ground threats (SAM sites) and enemy fighters flying patrol
-routes detect, track and engage it; each threat's kill model can shoot it down. The method
-comes from a 2019 master's thesis that evolved behaviour trees for this mission.
-
-## Action Space
-``action_mode="behaviour"`` (default): ``MultiDiscrete([10, 2, 2])``, one behaviour per channel:
-manoeuvre (0 hold_course, 1 follow_route, 2 goto_search_area, 3 search_area, 4 orbit_target,
-5 evade_threat, 6 avoid_threat_zone, 7 return_to_base, 8 climb, 9 descend), sensor
-(0 sensor_wide, 1 sensor_narrow), comms (0 comms_silent, 1 report_target). The env's own
-guidance flies each manoeuvre. ``recon_env.vocabulary()`` gives every name with its meaning.
-
-``action_mode="setpoint"``: ``Box(-1, 1, (5,))``: heading (x pi rad from north), altitude and
-speed (linear over the scenario's [min, max] limits), sensor narrow if > 0, report if > 0.
-
-## Observation Space
-A ``Dict`` of named fields, documented in :mod:`recon_env.observation`: own state, condition
-flags, threat level, bearing/range to waypoint, search area, home and target, progress, and
-the K nearest known threats. ``gymnasium.wrappers.FlattenObservation`` flattens it.
-
-## Rewards
-The reward of a step is the increment of the mission score, so the undiscounted return equals
-the episode's mission score: tier weights for target detected, classified, reported, and
-returned home (= success), plus on success the fuel fraction left and the time fraction unused
-(weighted), minus a bounded exposure term ``w * (1 - exp(-E / scale))`` where E is the seconds
-spent at each threat level weighted by level. An aborted mission (below) earns the ``aborted``
-weight instead of the success terms, below the detection tier's. Weights come from the
-scenario's ``[score]``.
-
-## Starting State
-The scenario's agent start (position, altitude, heading, speed, fuel). The target's position
-and the threats' jitter are drawn from the episode's seed when the scenario says so.
-
-## Episode End
-Terminated on success (reported, then back within the home radius), ``aborted`` (mission failed,
-aircraft safe: it has left the home radius, ``fuel_low`` has latched, and it is back within the
-home radius with no classified target to report), shot down, crash, fuel out, or a flight-model
-fault; truncated at the scenario's time limit. ``fuel_low`` latches: once the bingo estimate says
-turn home, it stays true for the rest of the episode. ``info["mission"]`` at episode end holds
-outcome, score, tiers reached, exposure seconds per level, fuel used, distance flown, and
-``target_guarded_by``: the ground site whose engagement ring holds the target, or None. Every
-step's info has ``sim_time`` (s).
-
-## Arguments
-``gymnasium.make("Recon-v0", scenario="scenario1", flight_model="kinematic",
-action_mode="behaviour", decision_hz=1.0, max_threats=4, physics_hz=None, render_mode=None)``:
-``scenario`` is a built-in name, a TOML path or a :class:`~recon_env.scenario.Scenario`;
-``flight_model`` is ``"kinematic"`` or ``"jsbsim"``; ``physics_hz`` defaults to the backend's own.
-``render_mode``: ``"rgb_array"`` (``render()`` returns a top-down map, see
-:mod:`recon_env.render`) or ``"human"`` (a matplotlib window; needs a display).
-On a team scenario (``[[blue_agents]]``), Recon-v0 flies the lead ``[agent]`` alone; the
-parallel env (``recon_env.parallel_env``) flies them all.
-
-## Version History
-* v0: initial version; the ``aborted`` outcome and the latched ``fuel_low`` came later under
-  the same id (2026-12), so episodes flown before differ where fuel ran low.
+The manual, laid out like Gymnasium's own environments, is the docstring of
+:class:`ReconEnv` (``help(recon_env.ReconEnv)``).
 
 This module and the simulation core are compiled by ``setup.py`` when a C compiler is at hand
 (Cython, pure-Python mode; the kinematic step must run some 50 times faster than the JSBSim
@@ -92,7 +36,67 @@ ACTION_MODES = ("behaviour", "setpoint")
 
 
 class ReconEnv(gym.Env):
-    """The single-agent reconnaissance environment (see the module docstring)."""
+    """Recon-v0: an airborne reconnaissance mission among ground and airborne threats.
+
+    ## Description
+    An agent aircraft takes off from home base, follows a waypoint route to a search area, finds
+    and classifies a ground target hidden in it, reports it to base over a comms link, and comes
+    home before its fuel runs out. Ground threats (SAM sites) and enemy fighters flying patrol
+    routes detect, track and engage it; each threat's kill model can shoot it down. The method
+    comes from a 2019 master's thesis that evolved behaviour trees for this mission.
+
+    ## Action Space
+    ``action_mode="behaviour"`` (default): ``MultiDiscrete([10, 2, 2])``, one behaviour per channel:
+    manoeuvre (0 hold_course, 1 follow_route, 2 goto_search_area, 3 search_area, 4 orbit_target,
+    5 evade_threat, 6 avoid_threat_zone, 7 return_to_base, 8 climb, 9 descend), sensor
+    (0 sensor_wide, 1 sensor_narrow), comms (0 comms_silent, 1 report_target). The env's own
+    guidance flies each manoeuvre. ``recon_env.vocabulary()`` gives every name with its meaning.
+
+    ``action_mode="setpoint"``: ``Box(-1, 1, (5,))``: heading (x pi rad from north), altitude and
+    speed (linear over the scenario's [min, max] limits), sensor narrow if > 0, report if > 0.
+
+    ## Observation Space
+    A ``Dict`` of named fields, documented in :mod:`recon_env.observation`: own state, condition
+    flags, threat level, bearing/range to waypoint, search area, home and target, progress, and
+    the K nearest known threats. ``gymnasium.wrappers.FlattenObservation`` flattens it.
+
+    ## Rewards
+    The reward of a step is the increment of the mission score, so the undiscounted return equals
+    the episode's mission score: tier weights for target detected, classified, reported, and
+    returned home (= success), plus on success the fuel fraction left and the time fraction unused
+    (weighted), minus a bounded exposure term ``w * (1 - exp(-E / scale))`` where E is the seconds
+    spent at each threat level weighted by level. An aborted mission (below) earns the ``aborted``
+    weight instead of the success terms, below the detection tier's. Weights come from the
+    scenario's ``[score]``.
+
+    ## Starting State
+    The scenario's agent start (position, altitude, heading, speed, fuel). The target's position
+    and the threats' jitter are drawn from the episode's seed when the scenario says so.
+
+    ## Episode End
+    Terminated on success (reported, then back within the home radius), ``aborted`` (mission
+    failed, aircraft safe: it has left the home radius, ``fuel_low`` has latched, and it is back
+    within the home radius with no classified target to report), shot down, crash, fuel out, or a
+    flight-model fault; truncated at the scenario's time limit. ``fuel_low`` latches: once the
+    bingo estimate says turn home, it stays true for the rest of the episode. ``info["mission"]``
+    at episode end holds outcome, score, tiers reached, exposure seconds per level, fuel used,
+    distance flown, and ``target_guarded_by``: the ground site whose engagement ring holds the
+    target, or None. Every step's info has ``sim_time`` (s).
+
+    ## Arguments
+    ``gymnasium.make("Recon-v0", scenario="scenario1", flight_model="kinematic",
+    action_mode="behaviour", decision_hz=1.0, max_threats=4, physics_hz=None, render_mode=None)``:
+    ``scenario`` is a built-in name, a TOML path or a :class:`~recon_env.scenario.Scenario`;
+    ``flight_model`` is ``"kinematic"`` or ``"jsbsim"``; ``physics_hz`` defaults to the backend's
+    own. ``render_mode``: ``"rgb_array"`` (``render()`` returns a top-down map, see
+    :mod:`recon_env.render`) or ``"human"`` (a matplotlib window; without a display it warns once
+    and draws off-screen). On a team scenario (``[[blue_agents]]``), Recon-v0 flies the lead
+    ``[agent]`` alone; the parallel env (``recon_env.parallel_env``) flies them all.
+
+    ## Version History
+    * v0: initial version; the ``aborted`` outcome and the latched ``fuel_low`` came later under
+      the same id (2026-12), so episodes flown before differ where fuel ran low.
+    """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 4}
 

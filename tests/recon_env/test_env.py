@@ -204,3 +204,13 @@ def test_complex_setpoints_and_non_dict_team_actions_are_refused():
     for bad in ([1, 2], None):
         with pytest.raises(InvalidActionError, match="actions must be a dict"):
             team.step(bad)
+
+
+def test_the_manual_is_the_class_docstring_laid_out_like_gymnasiums():
+    import recon_env
+
+    doc = recon_env.ReconEnv.__doc__
+    headings = ["## Description", "## Action Space", "## Observation Space", "## Rewards",
+                "## Starting State", "## Episode End", "## Arguments", "## Version History"]
+    positions = [doc.find(h) for h in headings]
+    assert -1 not in positions and positions == sorted(positions)
