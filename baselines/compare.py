@@ -44,11 +44,13 @@ import sys
 from collections import Counter, OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
 import gymnasium
+from tqdm import tqdm
 
 import bt
 import recon_env
@@ -245,7 +247,7 @@ class Comparison:
 
 def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: Sequence[int],
                    flight_models: Sequence[str], workers: int = 1,
-                   pools: Mapping[str, str] | None = None) -> Comparison:
+                   pools: Mapping[str, str] | None = None, progress: bool = False) -> Comparison:
     """Play every entry on every (scenario, flight model, seed); one row per entry, scenario
     label and flight model (scenarios sharing a label, such as held-out variants, are pooled),
     and every episode. ``scenarios`` are (label, scenario, its own seeds or None for
@@ -256,11 +258,14 @@ def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: S
     plan = [(i, fm, label, sc, seed) for i in range(len(entries)) for fm in flight_models
             for label, sc, cell_seeds in cells for seed in cell_seeds]
     tasks = [(entries[i], sc, fm, seed) for i, fm, _, sc, seed in plan]
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            missions = list(pool.map(_task, tasks, chunksize=max(1, len(tasks) // (8 * workers))))
-    else:
-        missions = [_task(t) for t in tasks]
+    missions: list[MissionRecord] = []
+    with tqdm(total=len(tasks), desc="episodes", unit="ep", disable=not progress) as bar, \
+            ProcessPoolExecutor(workers) if workers > 1 else nullcontext() as pool:
+        flown = (pool.map(_task, tasks, chunksize=max(1, len(tasks) // (8 * workers)))
+                 if pool is not None else map(_task, tasks))
+        for mission in flown:
+            missions.append(mission)
+            bar.update(1)
     # one row per entry (by position: an entry listed twice gets two rows), model and label
     labels = list(dict.fromkeys([label for label, _, _ in cells] + list(pools.values())))
     pooled: dict[tuple[int, str, str], list[MissionRecord]] = {
@@ -380,6 +385,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--workers", type=at_least(0), default=0,
                     help="worker processes (0, the default: one per CPU, like ge's workers = 0)")
     ap.add_argument("--out", type=Path, default=Path("results/compare"))
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
     try:
         return _compare(args)
@@ -419,7 +425,8 @@ def _compare(args: argparse.Namespace) -> int:
         cases += [(sc.name, sc, None) for sc in suite]
         pools = {sc.name: f"suite {args.suite} (all {len(suite)})" for sc in suite}
     workers = args.workers or os.cpu_count() or 1
-    result = run_comparison(entries, cases, seeds, args.flight_models, workers, pools)
+    result = run_comparison(entries, cases, seeds, args.flight_models, workers, pools,
+                            progress=not args.quiet)
     md, csv_path = write_tables(result.rows, args.out)
     episodes_path = write_episodes(result.episodes, args.out)
     print(to_markdown(result.rows))
