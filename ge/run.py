@@ -37,6 +37,7 @@ from ge.errors import ConfigError
 from ge.evaluation import Executor
 from ge.executors import build_executor
 from ge.fitness import FitnessFunction
+from ge.grammar import Grammar, load_grammar
 from ge.plot import plot_history
 from ge.plugins import build_fitness
 from ge.stats import RunLog
@@ -90,6 +91,8 @@ def run_evolution(
     refused); the log is rewritten to the checkpoint's position. Ctrl-C writes a checkpoint of
     the last complete generation, then raises KeyboardInterrupt.
     """
+    grammar = load_grammar(cfg.grammar.file)  # a bad grammar or fitness fails before anything
+    fitness = fitness or build_fitness(cfg)   # is written or shown
     out = Path(cfg.run.out)
     digest = config_hash(cfg)
     if resume is None:
@@ -97,7 +100,7 @@ def run_evolution(
     else:
         claimed = runfolder.resume(out, resume.run_id, resume.config_hash or digest, digest)
     with claimed:
-        return _run(cfg, claimed, fitness, executor, progress, resume)
+        return _run(cfg, claimed, grammar, fitness, executor, progress, resume)
 
 
 def config_hash(cfg: RunConfig) -> str:
@@ -108,10 +111,9 @@ def config_hash(cfg: RunConfig) -> str:
     return hashlib.sha256(repr(part).encode()).hexdigest()[:16]
 
 
-def _run(cfg: RunConfig, claimed: runfolder.Claim, fitness: FitnessFunction | None,
+def _run(cfg: RunConfig, claimed: runfolder.Claim, grammar: Grammar, fitness: FitnessFunction,
          executor: Executor | None, progress: bool | None, resume: Checkpoint | None
          ) -> RunResult:
-    fitness = fitness or build_fitness(cfg)
     own_executor = executor is None
     executor = executor or build_executor(cfg, fitness)
     refine_fitness = build_refine_fitness(cfg, fitness)
@@ -125,7 +127,7 @@ def _run(cfg: RunConfig, claimed: runfolder.Claim, fitness: FitnessFunction | No
     bar = tqdm(total=cfg.run.generations + 1, desc="generations", unit="gen", disable=not show)
     try:
         evolution = Evolution(cfg, fitness, executor, measure=getattr(fitness, "measure", None),
-                              refiner=refiner,
+                              grammar=grammar, refiner=refiner,
                               fidelities=getattr(fitness, "fidelities", ("screen", "refine")))
         if resume is not None:
             evolution.state = resume.state

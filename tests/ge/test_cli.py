@@ -130,3 +130,15 @@ def test_an_out_that_is_a_file_or_unwritable_is_one_line(tmp_path, capsys):
         assert err.startswith("error: ") and "Permission denied" in err and err.count("\n") == 1
     finally:
         os.chmod(locked, 0o700)
+
+
+def test_a_bad_grammar_fails_before_the_folder_is_touched(tmp_path, capsys):
+    bad = tmp_path / "bad.bnf"
+    bad.write_text("<s> ::= <t>\n")
+    config = tmp_path / "c.toml"
+    config.write_text(f'[grammar]\nfile = "{bad}"\n[fitness]\nkind = "santafe"\n')
+    out = tmp_path / "run"
+    assert main(["evolve", "--config", str(config), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "bad.bnf" in err and "generations" not in err  # no progress bar was started
+    assert not out.exists()
