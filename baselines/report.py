@@ -24,7 +24,6 @@ import argparse
 import dataclasses
 import json
 import os
-import statistics
 import sys
 import tomllib
 from collections.abc import Sequence
@@ -32,8 +31,6 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
-
-from matplotlib.figure import Figure
 
 import bt
 import recon_env
@@ -138,29 +135,10 @@ def read_history(run: Path) -> list[dict[str, Any]]:
 
 
 def plot_runs(runs: Sequence[Path], path: Path, title: str) -> Path:
-    """Best fitness, population success rate, best complexity and depth per generation: one
-    thin line per run and the mean over runs (the thesis's figures, over several seeds)."""
-    histories = [read_history(r) for r in runs]
-    panels = (("best_so_far", "best fitness so far"), ("success_rate", "population success rate"),
-              ("complexity_best", "best tree: nodes"), ("depth_best", "best tree: depth"))
-    fig = Figure(figsize=(7, 9))
-    axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
-    for ax, (key, label) in zip(axes, panels, strict=True):
-        longest = max(len(h) for h in histories)
-        for h in histories:
-            ax.plot([r["generation"] for r in h], [r[key] for r in h], color="0.7", lw=0.8)
-        mean = [statistics.fmean(h[g][key] for h in histories if g < len(h))
-                for g in range(longest)]
-        ax.plot(range(longest), mean, color="C0", lw=2, label=f"mean of {len(runs)} runs")
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="lower right", fontsize=8)
-    axes[0].set_title(title)
-    axes[-1].set_xlabel("generation")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    return path
+    """The runs' per-generation figures overlaid, and their mean (:func:`ge.plot.plot_runs`)."""
+    from ge.plot import plot_runs as overlay
+
+    return overlay([read_history(r) for r in runs], path, title)
 
 
 def tree_picture(text: str, path: Path) -> str:

@@ -26,7 +26,7 @@ from pathlib import Path
 from ge.checkpoint import latest_checkpoint
 from ge.config import load_config
 from ge.errors import GEError
-from ge.plot import plot_history
+from ge.plot import plot_history, plot_runs
 from ge.run import describe_run, run_evolution
 
 
@@ -54,9 +54,11 @@ def _parser() -> argparse.ArgumentParser:
     evolve.add_argument("--overwrite", action="store_true",
                         help="replace the run already in the output folder (its files are "
                              "removed first); without it such a folder is refused")
-    plot = sub.add_parser("plot", help="redraw a run's per-generation plot from its JSONL log")
-    plot.add_argument("run", help="run output folder or its generations.jsonl")
-    plot.add_argument("--out", help="PNG to write (default: progress.png beside the log)")
+    plot = sub.add_parser("plot", help="redraw a run's per-generation plot from its JSONL log, "
+                          "or overlay several runs")
+    plot.add_argument("runs", nargs="+", help="run output folders or their generations.jsonl")
+    plot.add_argument("--out", help="PNG to write (default for one run: progress.png beside its "
+                      "log; required for several)")
     describe = sub.add_parser("describe", help="simplify, prune and trim a finished run's tree "
                               "again, rewriting its summary.json and best.txt")
     describe.add_argument("run", help="run output folder")
@@ -79,11 +81,10 @@ def _print_tree(summary: dict) -> None:
         print(f"{key + ':':17} {value}")
 
 
-def _plot(run: str, out: str | None) -> int:
+def _history(run: str) -> tuple[Path, list[dict]]:
     log = Path(run) / "generations.jsonl" if Path(run).is_dir() else Path(run)
     if not log.is_file():
-        print(f"error: {log}: no such run log", file=sys.stderr)
-        return 2
+        raise GEError(f"{log}: no such run log")
     history = []
     for number, line in enumerate(log.read_text().splitlines(), start=1):
         if not line.strip():
@@ -91,9 +92,25 @@ def _plot(run: str, out: str | None) -> int:
         try:
             history.append(json.loads(line))
         except json.JSONDecodeError as exc:
-            print(f"error: {log}: line {number}: not JSON ({exc.msg})", file=sys.stderr)
-            return 2
-    path = plot_history(history, out or log.with_name("progress.png"), title=log.parent.name)
+            raise GEError(f"{log}: line {number}: not JSON ({exc.msg})") from None
+    if not history:
+        raise GEError(f"{log}: no generations logged")
+    return log, history
+
+
+def _plot(runs: Sequence[str], out: str | None) -> int:
+    try:
+        if len(runs) > 1 and out is None:
+            raise GEError("plotting several runs needs --out FILE.png")
+        logs = [_history(run) for run in runs]
+    except GEError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if len(logs) == 1:
+        log, history = logs[0]
+        path = plot_history(history, out or log.with_name("progress.png"), title=log.parent.name)
+    else:
+        path = plot_runs([h for _, h in logs], out, labels=[log.parent.name for log, _ in logs])
     print(f"plot: {path}")
     return 0
 
@@ -114,7 +131,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
     if args.command == "plot":
-        return _plot(args.run, args.out)
+        return _plot(args.runs, args.out)
     if args.command == "describe":
         return _describe(args.run, not args.no_trim)
     fixed = [f"--{k}" for k in ("seed", "out", "generations") if getattr(args, k) is not None]

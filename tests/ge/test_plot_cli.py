@@ -32,3 +32,18 @@ def test_plot_errors_name_the_file(tmp_path, capsys):
     bad.write_text(json.dumps(record(0, 0.0)) + "\n{oops\n")
     assert main(["plot", str(bad)]) == 2
     assert "line 2" in capsys.readouterr().err
+
+
+def test_plot_overlays_several_runs(tmp_path, capsys):
+    runs = []
+    for k, n in enumerate((4, 6)):
+        run = tmp_path / f"seed{k}"
+        run.mkdir()
+        (run / "generations.jsonl").write_text(
+            "\n".join(json.dumps(record(g, 0.1 * g * (k + 1))) for g in range(n)) + "\n")
+        runs.append(str(run))
+    assert main(["plot", *runs]) == 2
+    assert "needs --out" in capsys.readouterr().err
+    out = tmp_path / "both.png"
+    assert main(["plot", *runs, "--out", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
