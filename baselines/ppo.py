@@ -34,6 +34,7 @@ import argparse
 import json
 import platform
 import statistics
+import sys
 import time
 from collections import Counter, deque
 from collections.abc import Sequence
@@ -52,9 +53,12 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 import bt
 import recon_env
+from baselines.compare import at_least
 from ge.config import EvaluationSection, load_config
+from ge.errors import GEError
 from ge.fitnesses.recon import RolloutFitness, settings
 from recon_env.mission import MissionRecord
+from recon_env.scenario import ScenarioError
 from recon_env.variants import FAMILY
 
 VALIDATION_SEED = EvaluationSection.validation_seed  # training seeds stay below it
@@ -280,11 +284,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub = ap.add_subparsers(dest="command", required=True)
     t = sub.add_parser("train", help="train PPO on a scenario or variant family NAME~*")
     t.add_argument("--scenario", required=True, help='built-in name, TOML path or "NAME~*"')
-    t.add_argument("--steps", type=int, required=True, help="env steps to train for")
-    t.add_argument("--seed", type=int, default=0, help="PPO's seed (network, sampling)")
-    t.add_argument("--first-seed", type=int, default=0,
+    t.add_argument("--steps", type=at_least(1), required=True, help="env steps to train for")
+    t.add_argument("--seed", type=at_least(0), default=0, help="PPO's seed (network, sampling)")
+    t.add_argument("--first-seed", type=at_least(0), default=0,
                    help=f"first episode seed; seeds cycle below {VALIDATION_SEED}")
-    t.add_argument("--n-envs", type=int, default=16,
+    t.add_argument("--n-envs", type=at_least(1), default=16,
                    help="env copies stepped together (one process; one policy call for all)")
     t.add_argument("--flight-model", default="kinematic", choices=recon_env.flight.FLIGHT_MODELS)
     t.add_argument("--out", type=Path, required=True)
@@ -295,6 +299,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     c.add_argument("folders", type=Path, nargs="+")
     c.add_argument("--out", type=Path, default=Path("results/ppo/training.png"))
     args = ap.parse_args(argv)
+    try:
+        return _run(args)
+    except (ScenarioError, TrainingSeedError, FileNotFoundError, GEError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _run(args: argparse.Namespace) -> int:
     if args.command == "plot":
         print(f"written: {plot_curves(args.folders, args.out)}")
     elif args.command == "train":

@@ -117,3 +117,26 @@ def test_not_a_ppo_run_is_a_clear_error(tmp_path):
 def test_training_curve_plot(run, tmp_path):
     png = plot_curves([run], tmp_path / "curves.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["train", "--scenario", "scenario1", "--steps", "0", "--out", "x"],
+     "argument --steps: expected at least 1"),
+    (["train", "--scenario", "scenario1", "--steps", "10", "--seed", "-1", "--out", "x"],
+     "argument --seed: expected at least 0"),
+])
+def test_ppo_cli_refuses_bad_counts(argv, needle, capsys):
+    from baselines.ppo import main as ppo_main
+
+    with pytest.raises(SystemExit) as info:
+        ppo_main(argv)
+    assert info.value.code == 2 and needle in capsys.readouterr().err
+
+
+def test_ppo_cli_names_an_unknown_scenario_in_one_line(tmp_path, capsys):
+    from baselines.ppo import main as ppo_main
+
+    assert ppo_main(["train", "--scenario", "nosuch", "--steps", "10",
+                 "--out", str(tmp_path / "run")]) == 2
+    err = capsys.readouterr().err
+    assert "nosuch" in err and err.count("\n") == 1
