@@ -14,12 +14,12 @@ THRESHOLDS = {  # component name: (index in the observation, thresholds)
 }
 
 
-def above(index, threshold):
+def above(index: int, threshold: float):
     """A condition: observation component ``index`` exceeds ``threshold``."""
     return lambda obs: obs[index] > threshold
 
 
-def label(threshold):
+def label(threshold: float) -> str:
     return f"{threshold:g}".replace("-", "minus_").replace(".", "_")
 
 

@@ -9,12 +9,12 @@ condition tests one of them against one threshold, either way (``_above_T``: > T
 THRESHOLDS = {"position": (0, (-0.9, -0.5, -0.1)), "velocity": (1, (-0.02, 0.0, 0.02))}
 
 
-def condition(index, threshold, sign):
+def condition(index: int, threshold: float, sign: int):
     """A condition: ``sign * (obs[index] - threshold) > 0``."""
     return lambda obs: sign * (obs[index] - threshold) > 0
 
 
-def label(threshold):
+def label(threshold: float) -> str:
     return f"{threshold:g}".replace("-", "minus_").replace(".", "_")
 
 
@@ -24,6 +24,6 @@ conditions = {f"{name}_{side}_{label(t)}": condition(index, t, sign)
 actions = {"push_left": 0, "coast": 1, "push_right": 2}
 
 
-def success(episode):
+def success(episode) -> bool:
     """Reached the flag: the env terminates there (it truncates at 200 steps otherwise)."""
     return episode.terminated
