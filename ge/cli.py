@@ -165,8 +165,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"{'best fitness:':17} {value}  (seed {s['seed']}, "
           f"{s['evaluations']} evaluations, {s['wall_time']:.1f} s)")
     print(f"{'best tree:':17} {s['best_phenotype']}")
-    _print_tree(s)
     print(f"{'log:':17} {result.out / 'generations.jsonl'} (and .csv)")
     print(f"{'plot:':17} {result.plot}")
     print(f"{'summary:':17} {result.out / 'summary.json'}")
+    _print_tree(s)  # last: a fitness may end its description with its verdict (gym: unseen)
     return 0
