@@ -47,8 +47,8 @@ import numpy as np
 import bt
 from ge.config import RunConfig, build_section, check
 from ge.errors import ConfigError
-from ge.evaluation import Executor
-from ge.fitnesses.trees import EpisodeFitness
+from ge.fitness import Fitness
+from ge.fitnesses.trees import EpisodeFitness, check_test_seeds
 from ge.grammar import load_grammar
 
 UNSEEN = "mean return on unseen seeds"  # the key describe() ends with (the run's last word)
@@ -127,20 +127,11 @@ class GymFitness(EpisodeFitness):
         return {"seed": seed, "score": played.total_return, "outcome": outcome,
                 "steps": played.steps}
 
-    def describe(self, phenotype: str, seeds: tuple[int, ...],
-                 executor: Executor | None = None) -> dict[str, Any]:
-        """The tree users read (:meth:`EpisodeFitness.describe`), then its mean return on the
-        unseen test seeds, last."""
-        out = super().describe(phenotype, seeds, executor)
-        if self.test_seeds:
-            tree = out.get("trimmed", out["pruned"])
-            fit = (self(tree, self.test_seeds) if executor is None
-                   else self.spread(executor, tree, self.test_seeds))
-            out["unseen seeds"] = (f"{self.test_seeds[0]}-{self.test_seeds[-1]}, "
-                                   f"{'trimmed' if 'trimmed' in out else 'pruned'} tree, "
-                                   f"success rate {fit.extra['success_rate']:.2f}")
-            out[UNSEEN] = f"{fit.value:.2f}"
-        return out
+    verdict_name = UNSEEN
+
+    def verdict(self, fit: Fitness) -> str:
+        """The last word on the unseen seeds: the mean return."""
+        return f"{fit.value:.2f}"
 
     def close(self) -> None:
         """Close the warm env."""
@@ -215,10 +206,6 @@ def settings(cfg: RunConfig) -> GymSettings:
     return build_section(GymSettings, cfg.fitness.settings, cfg.path, "fitness")
 
 
-def _spans(*ranges: range) -> str:
-    return " and ".join(f"{r.start}-{r.stop - 1}" for r in ranges if r)
-
-
 class GymPlugin:
     """Checks the ``[fitness]`` settings and builds the fitness (env and vocabulary loaded)."""
 
@@ -239,14 +226,7 @@ class GymPlugin:
               s.max_steps)
         check(math.isnan(s.success_return) or math.isfinite(s.success_return), p,
               "[fitness] success_return", "a finite number", s.success_return)
-        check(s.test_episodes >= 0, p, "[fitness] test_episodes", ">= 0", s.test_episodes)
-        test = range(s.test_seed, s.test_seed + s.test_episodes)
-        train = range(e.seed, e.last_seed(cfg.run.generations) + 1)
-        valid = range(e.validation_seed, e.validation_seed + e.validation_episodes)
-        for used in (train, valid):
-            check(not (test and used and max(test.start, used.start) < min(test.stop, used.stop)),
-                  p, "[fitness] test_seed", f"such that the {s.test_episodes} test seeds miss "
-                  f"the training and validation seeds ({_spans(train, valid)})", s.test_seed)
+        check_test_seeds(cfg, s.test_seed, s.test_episodes)
 
     def build(self, cfg: RunConfig) -> GymFitness:
         """The fitness, its env made and its vocabulary loaded and checked against the env and

@@ -43,7 +43,7 @@ import gymnasium
 import bt
 from ge.config import RunConfig, build_section, check
 from ge.errors import ConfigError
-from ge.fitnesses.trees import EpisodeFitness
+from ge.fitnesses.trees import EpisodeFitness, check_test_seeds
 from recon_env.seeds import VARIANT_HELDOUT
 from recon_env.variants import FAMILY
 
@@ -80,11 +80,14 @@ class RolloutFitness(EpisodeFitness):
     def from_settings(cls, s: ReconSettings) -> RolloutFitness:
         """Build from a config's ``[fitness]`` settings (a team fitness when ``team_prefix``)."""
         if s.team_prefix:
-            return TeamRolloutFitness(s.env_id, s.scenarios, s.flight_model, s.env_kwargs,
-                                      s.team_prefix, s.others_tree, s.trim,
-                                      s.refine_flight_model, s.validation_flight_model)
-        return cls(s.env_id, s.scenarios, s.flight_model, s.max_steps, s.env_kwargs, s.trim,
-                   s.refine_flight_model, s.validation_flight_model)
+            fitness: RolloutFitness = TeamRolloutFitness(
+                s.env_id, s.scenarios, s.flight_model, s.env_kwargs, s.team_prefix,
+                s.others_tree, s.trim, s.refine_flight_model, s.validation_flight_model)
+        else:
+            fitness = cls(s.env_id, s.scenarios, s.flight_model, s.max_steps, s.env_kwargs,
+                          s.trim, s.refine_flight_model, s.validation_flight_model)
+        fitness.test_seeds = tuple(range(s.test_seed, s.test_seed + s.test_episodes))
+        return fitness
 
     def on_flight_model(self, flight_model: str) -> RolloutFitness:
         """The same fitness flown on another flight model (its envs built afresh)."""
@@ -258,6 +261,8 @@ class ReconSettings:
     team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
     trim: bool = True  # the final tree: drop nodes while it scores no worse (describe)
+    test_seed: int = 5000  # the final tree is played on these unseen seeds, reported last
+    test_episodes: int = 0  # 0: none
 
 
 def is_recon(cfg: RunConfig) -> bool:
@@ -283,6 +288,7 @@ class ReconPlugin:
               e.episodes)
         check(not s.team_prefix or ":" in s.env_id, p, "[fitness] env_id",
               '"module:function" of a parallel env when team_prefix is set', s.env_id)
+        check_test_seeds(cfg, s.test_seed, s.test_episodes)
         for key in ("flight_model", "refine_flight_model", "validation_flight_model"):
             value = getattr(s, key)
             check(value in FLIGHT_MODELS or (key == "validation_flight_model" and not value),

@@ -20,6 +20,7 @@ from collections.abc import Callable
 from typing import Any
 
 import bt
+from ge.config import RunConfig, check
 from ge.evaluation import Executor
 from ge.fitness import Fitness
 
@@ -32,6 +33,8 @@ class EpisodeFitness:
     """Mean episode score of a BT phenotype over the cases of the evaluation seeds."""
 
     trim: bool = True
+    test_seeds: tuple[int, ...] = ()  # unseen seeds the described tree is played on, last
+    verdict_name = "success on unseen seeds"  # the key describe() ends with
 
     @property
     def vocabulary(self) -> Any:
@@ -100,7 +103,18 @@ class EpisodeFitness:
                     "trim_evaluations": tried}
         out["metrics"] = "complexity/depth " + ", ".join(
             f"{k} {bt.complexity(t)}/{bt.depth(t)}" for k, t in stages.items())
+        if self.test_seeds:  # the tree users get, on seeds neither evolution nor pick saw
+            final = "trimmed" if "trimmed" in out else "pruned"
+            fit = score(out[final], self.test_seeds)
+            out["unseen seeds"] = (f"{self.test_seeds[0]}-{self.test_seeds[-1]}, {final} tree, "
+                                   f"success rate {fit.extra['success_rate']:.2f}")
+            out[self.verdict_name] = self.verdict(fit)
         return out
+
+    def verdict(self, fit: Fitness) -> str:
+        """The last word on the unseen seeds: how many episodes succeeded."""
+        episodes = fit.extra["episodes"]
+        return f"{sum(e['outcome'] == 'success' for e in episodes)} of {len(episodes)}"
 
     def trimmed(self, tree: bt.Node, seeds: tuple[int, ...], floor: Fitness,
                 score: Score | None = None) -> tuple[bt.Node, Fitness, int]:
@@ -145,3 +159,20 @@ def no_worse(fit: Fitness, floor: Fitness) -> bool:
 def fitness_note(fit: Fitness) -> str:
     """``"MEAN (success rate RATE)"`` for people."""
     return f"{fit.value:.4f} (success rate {fit.extra['success_rate']:.2f})"
+
+
+def check_test_seeds(cfg: RunConfig, test_seed: int, test_episodes: int) -> tuple[int, ...]:
+    """The unseen test seeds ``test_seed`` .. ``+ test_episodes``; a ConfigError naming the key
+    when they meet the run's training or validation seeds."""
+    e, p = cfg.evaluation, cfg.path
+    check(test_episodes >= 0, p, "[fitness] test_episodes", ">= 0", test_episodes)
+    check(test_seed >= 0, p, "[fitness] test_seed", ">= 0", test_seed)
+    test = range(test_seed, test_seed + test_episodes)
+    train = range(e.seed, e.last_seed(cfg.run.generations) + 1)
+    valid = range(e.validation_seed, e.validation_seed + e.validation_episodes)
+    spans = " and ".join(f"{r.start}-{r.stop - 1}" for r in (train, valid) if r)
+    for used in (train, valid):
+        check(not (test and used and max(test.start, used.start) < min(test.stop, used.stop)),
+              p, "[fitness] test_seed", f"such that the {test_episodes} test seeds miss the "
+              f"training and validation seeds ({spans})", test_seed)
+    return tuple(test)

@@ -52,7 +52,10 @@ def test_quickstart_config_runs_and_finds_a_mission_tree(tmp_path, capsys):
                  "--quiet"]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["best_extra"]["success_rate"] == 1.0
-    assert "pruned:" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "pruned:" in printed
+    won = int(printed.strip().splitlines()[-1].split(":")[1].split(" of ")[0])
+    assert won >= 18, f"the quick start's tree succeeds on {won} of 20 unseen seeds"
 
 
 ROLLOUT = """

@@ -90,6 +90,10 @@ kind = "santafe"
             "episodes": 2, "validation_episodes": 200}}, "the highest seed used is, got 1099"),
         ({"evaluation": {"validation_top": 0}}, "[evaluation] validation_top must be >= 1"),
         ({"run": {"seed": -1}}, "c.toml: [run] seed must be >= 0, got -1"),
+        ({"fitness": {"kind": "rollout", "test_seed": 902, "test_episodes": 5}, "evaluation": {
+            "episodes": 1, "validation_episodes": 5}},
+         "[fitness] test_seed must be such that the 5 test seeds miss the training and "
+         "validation seeds (0-0 and 900-904)"),
         ({"run": {"out": ""}}, "[run] out must be a folder path"),
         ({"run": {"generations": 10**9}}, "[run] generations must be in [0, 1000000]"),
         ({"init": {"tail_ratio": float("inf")}}, "[init] tail_ratio must be a number in [0, 100]"),
