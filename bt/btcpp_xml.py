@@ -10,7 +10,8 @@ registered. Leaves are written in the compact form ``<target_detected/>`` and de
 needs the vocabulary.
 
 The importer reads compact and explicit (``<Action ID="x"/>``, ``<Control ID="Sequence">``)
-forms; anything without a bt twin (SubTree, Script, blackboard ports, ...) is a
+forms, and inlines a ``<SubTree ID=...>`` that remaps no ports; anything without a bt twin
+(Script, blackboard ports, a remapping SubTree, pre/post-condition scripts, ...) is a
 ``TreeXmlError`` naming the line.
 """
 
@@ -32,7 +33,7 @@ _TAG_TO_KIND = {spec.btcpp: kind for kind, spec in KINDS.items()}
 _FIXED_PORTS = {"run_once": {"then_skip": "false"}}
 _CUSTOM_PORT_DOC = {"ticks": "ticks the child may stay RUNNING before it is halted (FAILURE)"}
 _NOT_SUPPORTED = frozenset({
-    "SubTree", "Script", "ScriptCondition", "SetBlackboard", "Sleep", "Delay", "Timeout",
+    "Script", "ScriptCondition", "SetBlackboard", "Sleep", "Delay", "Timeout",
     "AlwaysSuccess", "AlwaysFailure", "SequenceWithMemory", "ParallelAll", "Precondition",
     "IfThenElse", "WhileDoElse", "KeepRunningUntilFailure", "Switch2", "Switch3", "Switch4",
     "Switch5", "Switch6", "LoopInt", "LoopDouble", "LoopString", "LoopBool", "WasEntryUpdated",
@@ -145,7 +146,31 @@ def from_xml(text: str, source: str = "<xml>") -> Node:
     if len(body.children) != 1:
         raise fail(body, f"expected exactly one root node, found {len(body.children)}")
 
+    inlining: list[str] = []  # the SubTree IDs being inlined, outermost first
+
+    def subtree(el: _El) -> Node:
+        """A ``<SubTree ID=...>`` without port remapping: the tree it names, inlined."""
+        attrs = {k: v for k, v in el.attrs.items() if k not in ("ID", "name", "_autoremap")}
+        if attrs:
+            raise fail(el, f"port remapping ({', '.join(sorted(attrs))}) is not supported: bt has "
+                           f"no blackboard; only a SubTree without ports can be inlined")
+        name = el.attrs.get("ID", "")
+        if name not in trees:
+            raise fail(el, f"no <BehaviorTree ID={name!r}> in this file (IDs {sorted(trees)})")
+        if name in inlining:
+            raise fail(el, f"SubTree {name!r} includes itself ({' -> '.join([*inlining, name])})")
+        body = trees[name]
+        if len(body.children) != 1:
+            raise fail(body, f"expected exactly one root node, found {len(body.children)}")
+        inlining.append(name)
+        try:
+            return convert(body.children[0])
+        finally:
+            inlining.pop()
+
     def convert(el: _El) -> Node:
+        if el.tag == "SubTree":
+            return subtree(el)
         tag, attrs = el.tag, dict(el.attrs)
         if tag in ("Action", "Condition", "Control", "Decorator"):
             if "ID" not in attrs:

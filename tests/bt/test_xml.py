@@ -51,7 +51,7 @@ def test_import_reads_explicit_forms_and_names():
     ("<root BTCPP_format='4' main_tree_to_execute='X'><BehaviorTree ID='M'><a/></BehaviorTree>"
      "</root>", r"main_tree_to_execute"),
     ("<root BTCPP_format='4'><BehaviorTree ID='M'>\n<SubTree ID='x'/></BehaviorTree></root>",
-     r"<xml>:2:1: <SubTree>: BT.CPP node 'SubTree' has no bt twin"),
+     r"<xml>:2:1: <SubTree>: no <BehaviorTree ID='x'> in this file"),
     ("<root BTCPP_format='4'><BehaviorTree ID='M'><Repeat num_cycles='{n}'><a/></Repeat>"
      "</BehaviorTree></root>", r"integer literal for num_cycles"),
     ("<root BTCPP_format='4'><BehaviorTree ID='M'><RunOnce><a/></RunOnce></BehaviorTree></root>",
@@ -97,3 +97,16 @@ def test_xml_refuses_a_second_tree_of_one_id_and_loose_integers_and_scripts():
             from_xml(_doc(f'<Repeat num_cycles="{raw}"><a/></Repeat>'), "n.xml")
     with pytest.raises(TreeXmlError, match="_skipIf are not supported"):
         from_xml(_doc('<Sequence _skipIf="x == 1"><a/></Sequence>'), "s.xml")
+
+
+def test_a_subtree_without_ports_is_inlined_and_a_remapping_one_refused():
+    parts = '<BehaviorTree ID="Inner"><Sequence><a/><b/></Sequence></BehaviorTree>'
+    tree = from_xml(_doc('<Fallback><SubTree ID="Inner"/><c/></Fallback>', parts), "sub.xml")
+    assert bt.to_text(tree) == "fallback(sequence(a, b), c)"
+    with pytest.raises(TreeXmlError, match="sub.xml:1:.*port remapping \\(goal\\)"):
+        from_xml(_doc('<SubTree ID="Inner" goal="{x}"/>', parts), "sub.xml")
+    with pytest.raises(TreeXmlError, match="includes itself \\(Loop -> Loop\\)"):
+        from_xml(_doc('<SubTree ID="Loop"/>',
+                      '<BehaviorTree ID="Loop"><SubTree ID="Loop"/></BehaviorTree>'), "loop.xml")
+    with pytest.raises(TreeXmlError, match="no <BehaviorTree ID='Nope'>"):
+        from_xml(_doc('<SubTree ID="Nope"/>'), "none.xml")
