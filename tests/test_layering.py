@@ -26,9 +26,10 @@ RULES = {
 }
 
 
-def imported(path: Path) -> list[tuple[int, str]]:
-    """(line, module) of every import in a file, relative imports resolved."""
-    package = ".".join(path.relative_to(ROOT).with_suffix("").parts[:-1])
+def imported(path: Path, root: Path = ROOT) -> list[tuple[int, str]]:
+    """(line, module) of every import in a file (``root`` the folder its packages live in),
+    relative imports resolved."""
+    package = ".".join(path.relative_to(root).with_suffix("").parts[:-1])
     out = []
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), str(path))):
         if isinstance(node, ast.Import):
@@ -64,12 +65,12 @@ def test_every_ge_module_is_core_or_a_plugin_or_a_named_tool():
 
 
 def test_the_checker_sees_imports_inside_functions(tmp_path):
-    src = ROOT / "bt" / "_probe_for_test.py"
+    src = tmp_path / "bt" / "probe.py"  # a stand-in package, not the source tree
+    src.parent.mkdir()
     src.write_text("def f():\n    from ge import config\n    from . import nodes\n")
-    try:
-        assert (2, "ge.config") in imported(src) and (3, "bt.nodes") in imported(src)
-    finally:
-        src.unlink()
+    found = imported(src, tmp_path)
+    assert (2, "ge.config") in found and (3, "bt.nodes") in found
+    assert breaks("ge.config", RULES["bt"][1]) and not breaks("bt.nodes", RULES["bt"][1])
 
 
 def test_importing_the_packages_changes_no_plotting_state():
