@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 import tomli_w
 
+from recon_env.fuel import fuel_need
 from recon_env.scenario import Scenario, ScenarioError, _Table, parse_scenario
 
 PREFIX = "gen:"
@@ -305,8 +306,6 @@ def _rounded(value: Any, key: str = "") -> Any:
 
 def draw_dict(dist: Distribution, number: int) -> dict[str, Any]:
     """Draw ``number`` of ``dist`` as a TOML-shaped scenario dict (what a file would hold)."""
-    from recon_env.fuel import fuel_need
-
     if number < 0:
         raise ScenarioError(f"{dist.origin_file}: draw numbers are whole numbers >= 0, "
                             f"got {number}")
@@ -387,8 +386,6 @@ MAX_FIGHTERS = {"none": 0, "patrol_near_home": 1, "patrol_over_area": 1, "crossi
 def outside(dist: Distribution, scenario: Scenario) -> list[str]:
     """Why ``scenario`` is a mission ``dist`` never draws (empty if every checked feature lies
     inside its ranges): sizes, sensor, comms, fuel margin, start, time, threat counts."""
-    from recon_env.fuel import fuel_need
-
     sc, area, sensor = scenario, scenario.search_area, scenario.sensor
     need = fuel_need(sc)
     home = (sc.home.east, sc.home.north)
