@@ -69,6 +69,8 @@ _HOME = cython.declare(cython.Py_ssize_t, OFFSETS["home"][0])
 _TARGET = cython.declare(cython.Py_ssize_t, OFFSETS["target"][0])
 _PROGRESS = cython.declare(cython.Py_ssize_t, OFFSETS["progress"][0])
 _ROW = cython.declare(cython.Py_ssize_t, len(THREAT_ROW[0]))
+# the Box fields' slices of the buffer, made once (a dict comprehension per step costs 0.4 us)
+_SLICES = tuple((name, slice(start, stop)) for name, (start, stop) in OFFSETS.items())
 
 
 def observation_space(max_threats: int) -> spaces.Dict:
@@ -154,7 +156,8 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         _bearing_range(values, slot + 2, t.east, t.north, e, n, hdg)
         values[slot + 4] = levels[i]
         slot += _ROW
-    obs = {name: buf[start:stop] for name, (start, stop) in OFFSETS.items()}
+    (n0, s0), (n1, s1), (n2, s2), (n3, s3), (n4, s4), (n5, s5) = _SLICES
+    obs = {n0: buf[s0], n1: buf[s1], n2: buf[s2], n3: buf[s3], n4: buf[s4], n5: buf[s5]}
     obs["flags"] = blue.flags.copy()
     obs["threat_level"] = blue.threat_level
     obs["threats"] = buf[OBS_FLOATS:].reshape(max_threats, _ROW)
