@@ -4,8 +4,10 @@
 home base (with its comms range), every ground threat's detection / tracking / engagement
 rings, the enemy aircraft with their radar cones, patrol routes and trails, each blue
 aircraft's track coloured by the threat level it was under, the target once detected (and,
-with ``show_true_target``, its true position from the start), a legend, a scale bar and a
-status line (time, fuel, threat level, tiers reached, outcome).
+with ``show_true_target``, its true position from the start), a legend (track colours, threat
+rings, radar cones), a scale bar, a title line (tree, scenario, seed, flight model: see
+:func:`title_text`) and a status line (time, fuel, threat level or ``shot down``, tiers reached,
+outcome: see :func:`status_text`).
 
 Cost: nothing at all when an env's ``render_mode`` is None (no renderer exists). Otherwise
 :meth:`MapRenderer.record` stores a few numbers per decision step, and the static layer (rings,
@@ -23,6 +25,7 @@ import math
 import os
 import sys
 import warnings
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,7 +34,7 @@ from PIL import Image, ImageDraw, ImageFont
 from recon_env.threats import EnemyAircraft
 
 if TYPE_CHECKING:
-    from recon_env.world import World
+    from recon_env.world import Blue, World
 
 RENDER_MODES = ("human", "rgb_array")
 LEVEL_NAMES = ("none", "detected", "tracked", "engaged")
@@ -48,9 +51,79 @@ AIRCRAFT = (15, 35, 110)
 ENEMY, ENEMY_TRAIL = (185, 30, 45), (230, 150, 155)
 TARGET = (150, 40, 170)
 REACHED, NOT_REACHED = (120, 220, 120), (130, 130, 140)
-STATUS_HEIGHT = 28
+TITLE_BG = (226, 228, 234)
+TITLE_HEIGHT, STATUS_HEIGHT = 22, 28
+HEADER_HEIGHT = TITLE_HEIGHT + STATUS_HEIGHT  # the map starts below the title and status lines
+LEGEND_BG = (255, 255, 255, 190)
 TIER_LABELS = (("detected", "DET"), ("classified", "CLS"), ("reported", "REP"),
                ("returned", "HOME"))
+# The legend, one column per section: (heading, ((label, kind of swatch, colour), ...)).
+LEGEND = (
+    ("track: threat level", tuple((name, "line", colour)
+                                  for name, colour in zip(LEVEL_NAMES, TRACK_COLOURS,
+                                                          strict=True))),
+    ("threats", (("detection ring", "ring", RING_COLOURS[0]),
+                 ("tracking ring", "ring", RING_COLOURS[1]),
+                 ("engagement ring", "ring", RING_COLOURS[2]),
+                 ("fighter radar cone", "cone", ENEMY_TRAIL))),
+)
+# Flight-model classes by the backend names of recon_env.flight.FLIGHT_MODELS (by class name:
+# the JSBSim backend is not imported unless it is used).
+FLIGHT_MODEL_NAMES = {"KinematicFlightModel": "kinematic", "JSBSimFlightModel": "jsbsim"}
+DRAWN_SEED = 2 ** 64  # seeds this large were drawn by numpy (128 bits, reset(seed=None))
+
+
+def stream_seed(rng: np.random.Generator) -> int | None:
+    """The seed a generator was made from (Gymnasium's ``np_random_seed``), None if unknown."""
+    entropy = getattr(getattr(rng.bit_generator, "seed_seq", None), "entropy", None)
+    return int(entropy) if isinstance(entropy, int | np.integer) else None
+
+
+def flight_model_name(flight: object) -> str:
+    """The backend name of a flight model (its class name if it is none of ours)."""
+    name = type(flight).__name__
+    return FLIGHT_MODEL_NAMES.get(name, name)
+
+
+def title_text(tree: str | None, scenario: str, seed: int | None, flight_model: str,
+               episode: int = 1) -> str:
+    """The title line: the tree (when the caller named it), scenario, seed, flight model.
+
+    ``episode`` > 1 says the episode continues the random stream of ``seed`` (a reset without
+    a new seed); a seed of :data:`DRAWN_SEED` or more is one numpy drew for ``seed=None``."""
+    if seed is None:
+        seed_part = "seed unknown"
+    elif seed >= DRAWN_SEED:
+        seed_part = "random seed"
+    else:
+        seed_part = f"seed {seed}"
+    if episode > 1:
+        seed_part += f", episode {episode}"
+    parts = [] if tree is None else [f"tree {tree}"]
+    parts += [f"scenario {scenario}", seed_part, f"flight model {flight_model}"]
+    return "   ".join(parts)
+
+
+def threat_text(blues: Sequence[Blue]) -> str:
+    """The threat part of the status line: the highest threat level on an aircraft still
+    flying, and ``shot down`` for each one a threat killed (by name in a team)."""
+    down = [b.name for b in blues if b.outcome == "shot_down"]
+    flying = [b.threat_level for b in blues if b.active]
+    parts = [f"threat {LEVEL_NAMES[max(flying, default=0)]}"] if flying or not down else []
+    if down:
+        parts.append("shot down" if len(blues) == 1 else f"{', '.join(down)} shot down")
+    return "   ".join(parts)
+
+
+def status_text(world: World) -> str:
+    """The left part of the status line: sim time, fuel of each aircraft, :func:`threat_text`."""
+    fuel = " ".join(f"{b.state.fuel_kg:.0f}" for b in world.blues)
+    return f"t {world.time:5.0f} s   fuel {fuel} kg   {threat_text(world.blues)}"
+
+
+def _over_white(colour: tuple, alpha: int) -> tuple[int, int, int]:
+    """``colour`` at opacity ``alpha`` (0-255) over white (the legend's panel)."""
+    return tuple(round(c * alpha / 255 + 255 * (1 - alpha / 255)) for c in colour)
 
 
 class DisplayUnavailableError(RuntimeError):
@@ -95,16 +168,21 @@ class MapRenderer:
     of different seeds of one scenario share one projection. Call :meth:`reset` after the
     world's reset, :meth:`record` after each of its steps, :meth:`frame` when a picture is
     wanted.
+
+    ``tree`` names the tree in the title line (the world does not know it: set it, or the
+    attribute, when a tree flies); the scenario, seed and flight model come from the world.
     """
 
     def __init__(self, world: World, width: int = 640, height: int = 640,
-                 show_true_target: bool = False):
+                 show_true_target: bool = False, tree: str | None = None):
         if width < 200 or height < 200:
             raise ValueError(f"map size: expected width and height >= 200 px, got "
                              f"{width} x {height}")
         self.world, self.width, self.height = world, width, height
-        self.show_true_target = show_true_target
+        self.show_true_target, self.tree = show_true_target, tree
         self._font, self._small = _font(13), _font(11)
+        self._rng: np.random.Generator | None = None
+        self._episode = 0
         self._fit_extent()
         self._tracks: list[list[tuple[float, float, int]]] = []
         self._trails: list[list[tuple[float, float]]] = []
@@ -126,7 +204,7 @@ class MapRenderer:
         north = max(n + r for _, n, r in boxes)
         pad = 0.04 * max(east - west, north - south)
         west, east, south, north = west - pad, east + pad, south - pad, north + pad
-        map_h = self.height - STATUS_HEIGHT
+        map_h = self.height - HEADER_HEIGHT
         self.scale = min(self.width / (east - west), map_h / (north - south))  # px per metre
         self._x0 = (west + east) / 2 - self.width / 2 / self.scale
         self._y0 = (south + north) / 2 + map_h / 2 / self.scale
@@ -134,7 +212,7 @@ class MapRenderer:
     def to_pixel(self, east: float, north: float) -> tuple[float, float]:
         """Pixel (x, y) of a local point (metres)."""
         return ((east - self._x0) * self.scale,
-                STATUS_HEIGHT + (self._y0 - north) * self.scale)
+                HEADER_HEIGHT + (self._y0 - north) * self.scale)
 
     def _circle(self, draw: ImageDraw.ImageDraw, east: float, north: float, radius: float,
                 **style) -> None:
@@ -146,6 +224,8 @@ class MapRenderer:
     def reset(self) -> None:
         """Start an episode: draw the static layer for the world's current placement."""
         w = self.world
+        self._episode = self._episode + 1 if w.rng is self._rng else 1
+        self._rng = w.rng
         self._tracks = [[] for _ in w.blues]
         self._trails = [[] for _ in w.air]
         self._drawn_tracks = [0] * len(w.blues)
@@ -200,7 +280,7 @@ class MapRenderer:
         x, y = self.to_pixel(sc.home.east, sc.home.north)
         draw.rectangle([x - 5, y - 5, x + 5, y + 5], fill=ROUTE, outline=(255, 255, 255))
         draw.text((x + 8, y + 2), "home", fill=ROUTE, font=self._small)
-        self._legend(draw)
+        self._legend(img)
         return img
 
     def _grid(self, draw: ImageDraw.ImageDraw) -> None:
@@ -208,10 +288,10 @@ class MapRenderer:
         step = 10000.0
         west, north = self._x0, self._y0
         east = west + self.width / self.scale
-        south = north - (self.height - STATUS_HEIGHT) / self.scale
+        south = north - (self.height - HEADER_HEIGHT) / self.scale
         for k in range(math.ceil(west / step), math.floor(east / step) + 1):
             x, _ = self.to_pixel(k * step, 0.0)
-            draw.line([(x, STATUS_HEIGHT), (x, self.height)], fill=GRID)
+            draw.line([(x, HEADER_HEIGHT), (x, self.height)], fill=GRID)
         for k in range(math.ceil(south / step), math.floor(north / step) + 1):
             _, y = self.to_pixel(0.0, k * step)
             draw.line([(0, y), (self.width, y)], fill=GRID)
@@ -220,13 +300,63 @@ class MapRenderer:
         draw.line([(x1 - bar, y), (x1, y)], fill=INK, width=3)
         draw.text((x1 - bar / 2, y - 4), "10 km", fill=INK, font=self._small, anchor="mb")
 
-    def _legend(self, draw: ImageDraw.ImageDraw) -> None:
-        x, y = 10, self.height - 14 * len(LEVEL_NAMES) - 10
-        draw.text((x, y - 14), "track: threat level", fill=INK, font=self._small)
-        for i, (name, colour) in enumerate(zip(LEVEL_NAMES, TRACK_COLOURS, strict=True)):
-            yy = y + 14 * i + 6
-            draw.line([(x, yy), (x + 18, yy)], fill=colour, width=3)
-            draw.text((x + 24, yy), name, fill=INK, font=self._small, anchor="lm")
+    def _legend(self, img: Image.Image) -> None:
+        """:data:`LEGEND`, its sections side by side on a pale panel, in the map corner that
+        :meth:`_legend_corner` finds freest."""
+        draw = ImageDraw.Draw(img)
+        rows = max(len(entries) for _, entries in LEGEND)
+        widths = [max(draw.textlength(heading, font=self._small),
+                      24 + max(draw.textlength(label, font=self._small) for label, _, _ in entries))
+                  for heading, entries in LEGEND]
+        box_w, box_h = sum(widths) + 16 * len(LEGEND) - 2, 14 * rows + 26
+        left, top = self._legend_corner(box_w, box_h)
+        panel = Image.new("RGBA", img.size, (0, 0, 0, 0))
+        ImageDraw.Draw(panel).rectangle([left, top, left + box_w, top + box_h], fill=LEGEND_BG)
+        img.paste(Image.alpha_composite(img.convert("RGBA"), panel).convert("RGB"))
+        draw = ImageDraw.Draw(img)
+        x = left + 6
+        for (heading, entries), width in zip(LEGEND, widths, strict=True):
+            draw.text((x, top + 4), heading, fill=INK, font=self._small)
+            for i, (label, kind, colour) in enumerate(entries):
+                yy = top + 14 * i + 24
+                self._swatch(draw, kind, colour, x, yy)
+                draw.text((x + 24, yy), label, fill=INK, font=self._small, anchor="lm")
+            x += width + 16
+
+    def _legend_corner(self, box_w: float, box_h: float) -> tuple[float, float]:
+        """The upper left pixel of the legend: the lower left, upper left or upper right map
+        corner (the scale bar holds the lower right one) with the fewest scenario features
+        (home, start, waypoints, sites, search area, patrol points, and their labels to the
+        right) under it; the lower left one on a tie."""
+        sc = self.world.scenario
+        points = [(a.east, a.north) for a in sc.agents] + [(sc.home.east, sc.home.north)]
+        points += [(e, n) for e, n, _ in sc.route.waypoints]
+        points += [(g.east, g.north) for g in sc.ground_threats]
+        points += [(sc.search_area.east, sc.search_area.north)]
+        points += [p for a in sc.air_threats for p in a.route]
+        pixels = [self.to_pixel(e, n) for e, n in points]
+        margin, label = 16, 80
+        corners = [(4, self.height - 4 - box_h), (4, HEADER_HEIGHT + 4),
+                   (self.width - 4 - box_w, HEADER_HEIGHT + 4)]
+
+        def covered(corner: tuple[float, float]) -> int:
+            x, y = corner
+            return sum(x - margin - label <= px <= x + box_w + margin
+                       and y - margin <= py <= y + box_h + margin for px, py in pixels)
+
+        return min(corners, key=covered)
+
+    def _swatch(self, draw: ImageDraw.ImageDraw, kind: str, colour: tuple, x: float,
+                y: float) -> None:
+        """The legend's sample of a line, a threat ring or a radar cone, 18 px wide at y."""
+        if kind == "line":
+            draw.line([(x, y), (x + 18, y)], fill=colour, width=3)
+        elif kind == "ring":
+            alpha = RING_ALPHA[RING_COLOURS.index(colour)]
+            draw.ellipse([x + 3, y - 6, x + 15, y + 6], fill=_over_white(colour, alpha),
+                         outline=_over_white(colour, 200), width=1)
+        else:  # a radar cone: a wedge opening to the right
+            draw.pieslice([x - 10, y - 14, x + 18, y + 14], -25, 25, outline=colour, width=1)
 
     # ------------------------------------------------------------------ frames
     def _draw_new_track(self) -> None:
@@ -266,6 +396,7 @@ class MapRenderer:
                 _arrow(draw, x, y, b.state.heading, 12, AIRCRAFT)
             if len(w.blues) > 1:
                 draw.text((x + 9, y - 14), b.name, fill=AIRCRAFT, font=self._small)
+        self._title(draw)
         self._status(draw)
         return img
 
@@ -298,24 +429,34 @@ class MapRenderer:
         _arrow(draw, x, y, t.heading, 9, ENEMY)
         draw.text((x + 9, y + 4), t.name, fill=ENEMY, font=self._small)
 
+    def title(self) -> str:
+        """The title line of the current episode (:func:`title_text`)."""
+        w = self.world
+        return title_text(self.tree, w.scenario.name, stream_seed(w.rng),
+                          flight_model_name(w.flight), self._episode)
+
+    def _title(self, draw: ImageDraw.ImageDraw) -> None:
+        draw.rectangle([0, 0, self.width, TITLE_HEIGHT - 1], fill=TITLE_BG)
+        text = self.title()
+        font = self._font if draw.textlength(text, font=self._font) <= self.width - 16 \
+            else self._small
+        draw.text((8, TITLE_HEIGHT / 2), text, fill=INK, font=font, anchor="lm")
+
     def _status(self, draw: ImageDraw.ImageDraw) -> None:
         w = self.world
-        draw.rectangle([0, 0, self.width, STATUS_HEIGHT - 1], fill=STATUS_BG)
-        fuel = " ".join(f"{b.state.fuel_kg:.0f}" for b in w.blues)
-        level = max((b.threat_level for b in w.blues if b.active), default=0)
-        text = f"t {w.time:5.0f} s   fuel {fuel} kg   threat {LEVEL_NAMES[level]}"
-        draw.text((8, STATUS_HEIGHT / 2), text, fill=(235, 235, 240), font=self._font,
-                  anchor="lm")
+        top, mid = TITLE_HEIGHT, TITLE_HEIGHT + STATUS_HEIGHT / 2
+        draw.rectangle([0, top, self.width, HEADER_HEIGHT - 1], fill=STATUS_BG)
+        draw.text((8, mid), status_text(w), fill=(235, 235, 240), font=self._font, anchor="lm")
         reached = {"detected": w.detected, "classified": w.classified, "reported": w.reported,
                    "returned": any(b.returned for b in w.blues)}
         x = self.width - 8
         if w.outcome is not None:
             x = draw.textbbox((x, 0), w.outcome, font=self._font, anchor="ra")[0] - 12
-            draw.text((self.width - 8, STATUS_HEIGHT / 2), w.outcome, fill=(255, 215, 120),
+            draw.text((self.width - 8, mid), w.outcome, fill=(255, 215, 120),
                       font=self._font, anchor="rm")
         for key, label in reversed(TIER_LABELS):
             colour = REACHED if reached[key] else NOT_REACHED
-            draw.text((x, STATUS_HEIGHT / 2), label, fill=colour, font=self._font, anchor="rm")
+            draw.text((x, mid), label, fill=colour, font=self._font, anchor="rm")
             x = draw.textbbox((x, 0), label, font=self._font, anchor="ra")[0] - 8
 
 

@@ -12,7 +12,9 @@ from pettingzoo.test import parallel_api_test
 import recon_env
 from recon_env.render import (
     AIRCRAFT,
+    HEADER_HEIGHT,
     TARGET,
+    TITLE_HEIGHT,
     TRACK_COLOURS,
     DisplayUnavailableError,
     HumanWindow,
@@ -100,13 +102,14 @@ def test_target_drawn_once_detected_and_true_position_only_in_debug():
     assert near(colour_mask(after, TARGET), target_px)
 
 
-def test_status_line_changes_with_time():
+def test_status_line_below_the_title_changes_with_time():
     env = gym.make("Recon-v0", scenario="scenario1", render_mode="rgb_array")
     env.reset(seed=0)
     a = env.render()
     env.step(np.array([0, 0, 0]))
     b = env.render()
-    assert np.any(a[:28] != b[:28])
+    assert np.array_equal(a[:TITLE_HEIGHT], b[:TITLE_HEIGHT])  # same episode, same title
+    assert np.any(a[TITLE_HEIGHT:HEADER_HEIGHT] != b[TITLE_HEIGHT:HEADER_HEIGHT])
 
 
 def test_same_seed_same_frames(fly):
