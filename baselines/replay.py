@@ -106,7 +106,7 @@ def replay(tree: str, scenario: str, seed: int, out: str | Path,
     parsed = bt.parse(entry.text, vocabulary, source=str(tree))
     trace = bt.Trace(parsed, record=False)
     policy = bt.BTPolicy(parsed, vocabulary, trace)
-    maps = [MapRenderer(world, size, size, show_true_target=true_target)
+    maps = [MapRenderer(world, size, size, show_true_target=true_target, tree=entry.name)
             for size in (PNG_SIZE, GIF_SIZE)]
     gif = GifFrames(gif_frames)
     try:
