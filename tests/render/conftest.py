@@ -1,4 +1,5 @@
-"""Shared helpers: the example tree file, a flown episode, and a strict ACMI 2.1 reader."""
+"""Shared helpers: the example tree file, a flown episode, the text a map draws, and a strict
+ACMI 2.1 reader."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
+from PIL import ImageDraw
 
 import bt
 
@@ -40,6 +42,20 @@ def tree_file() -> Path:
 @pytest.fixture(name="fly")
 def fly_fixture():
     return fly
+
+
+@pytest.fixture
+def drawn_text(monkeypatch) -> list[str]:
+    """Every string Pillow draws while the test runs."""
+    texts: list[str] = []
+    original = ImageDraw.ImageDraw.text
+
+    def spy(self, xy, text, *args, **kwargs):
+        texts.append(text)
+        return original(self, xy, text, *args, **kwargs)
+
+    monkeypatch.setattr(ImageDraw.ImageDraw, "text", spy)
+    return texts
 
 
 HEX_ID = re.compile(r"0|[1-9A-Fa-f][0-9A-Fa-f]*")

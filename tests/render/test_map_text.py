@@ -8,7 +8,6 @@ from types import SimpleNamespace
 import gymnasium as gym
 import numpy as np
 import pytest
-from PIL import ImageDraw
 
 import recon_env
 from recon_env.render import (
@@ -23,20 +22,6 @@ from recon_env.render import (
 )
 
 FOLLOW_ROUTE = np.array([1, 0, 0])  # on scenario3 this flies over sam-route, which kills
-
-
-@pytest.fixture
-def drawn_text(monkeypatch) -> list[str]:
-    """Every string Pillow draws while the test runs."""
-    texts: list[str] = []
-    original = ImageDraw.ImageDraw.text
-
-    def spy(self, xy, text, *args, **kwargs):
-        texts.append(text)
-        return original(self, xy, text, *args, **kwargs)
-
-    monkeypatch.setattr(ImageDraw.ImageDraw, "text", spy)
-    return texts
 
 
 def shot_down_env():

@@ -31,6 +31,12 @@ def test_replay_writes_png_gif_and_acmi(tmp_path, tree_file, parse_acmi, capsys,
     assert any(e[1] == "Landed" for e in acmi.events)
 
 
+def test_replay_maps_are_titled_with_the_tree(tmp_path, tree_file, drawn_text):
+    replay(str(tree_file), "scenario3", 0, tmp_path, gif_frames=4)
+    title = "tree recon_tree   scenario scenario3   seed 0   flight model kinematic"
+    assert drawn_text.count(title) >= 5  # every GIF frame and the PNG
+
+
 def test_replay_is_deterministic(tmp_path, tree_file):
     a = replay(str(tree_file), "scenario3", 4, tmp_path / "a", gif_frames=10)
     b = replay(str(tree_file), "scenario3", 4, tmp_path / "b", gif_frames=10)
