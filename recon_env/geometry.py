@@ -24,8 +24,10 @@ def bearing(e0: float, n0: float, e1: float, n1: float) -> float:
 
 
 def distance(e0: float, n0: float, e1: float, n1: float) -> float:
-    """Horizontal distance between two points."""
-    return math.hypot(e1 - e0, n1 - n0)
+    """Horizontal distance between two points, as the world computes it (the expression the
+    compiled and the interpreted paths round alike; ``math.hypot``'s algorithm is CPython's own)."""
+    de, dn = e1 - e0, n1 - n0
+    return math.sqrt(de * de + dn * dn)
 
 
 # JSBSim's WGS84 ellipsoid (FGInertial's feet values), so our geodesy and the FDM's agree.

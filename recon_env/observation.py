@@ -17,7 +17,7 @@ Fields (float32 unless noted; bearings are relative to the aircraft's heading, r
 :func:`observe` is compiled by ``setup.py`` (Cython, pure-Python mode: its arithmetic runs on
 C doubles), because it runs at every step and the kinematic step must run some 50 times
 faster than the JSBSim one. Without the build the same file runs interpreted, with the same
-float32 values bit for bit (``math.hypot`` stays Python's own).
+float32 values bit for bit (distances are ``sqrt(x * x + y * y)`` on both paths).
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import math
 
 import cython
 import numpy as np
-from cython.cimports.libc.math import atan2
+from cython.cimports.libc.math import atan2, sqrt
 from gymnasium import spaces
 
 from recon_env.geometry import bearing, distance, wrap_angle
@@ -35,7 +35,6 @@ from recon_env.vocabulary import FLAGS
 MAX_RANGE = 2.0e6
 PI = math.pi
 TWO_PI = 2.0 * math.pi
-_hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
 
 # The layout of the float buffer, written once: field -> (low, high) per component, in buffer
 # order; observe() writes at these offsets, slices the Box fields out of the buffer by them,
@@ -185,7 +184,7 @@ def _bearing_range(values: cython.float[::1], slot: cython.Py_ssize_t, te: cytho
     de: cython.double = te - e
     dn: cython.double = tn - n
     values[slot] = (atan2(de, dn) - hdg + pi) % two_pi - pi  # as wrap_angle does
-    d: cython.double = _hypot(de, dn)
+    d: cython.double = sqrt(de * de + dn * dn)
     values[slot + 1] = max_range if max_range < d else d
 
 
@@ -214,7 +213,7 @@ def observe_red(world, index: int) -> dict[str, np.ndarray]:
     blues = np.zeros((len(world.blues), 4), dtype=np.float32)
     for row, b in enumerate(world.blues):
         if b.active:
-            d = min(math.hypot(b.state.east - t.east, b.state.north - t.north), MAX_RANGE)
+            d = min(distance(t.east, t.north, b.state.east, b.state.north), MAX_RANGE)
             blues[row] = (1.0, wrap_angle(bearing(t.east, t.north, b.state.east, b.state.north)
                                           - t.heading), d, b.levels[index])
     levels = blues[:, 3]

@@ -10,7 +10,7 @@ Compiled by ``setup.py`` (Cython, pure-Python mode: the threats are extension ty
 geometry runs on C doubles), because :meth:`Threat.assess` runs for every threat on every
 aircraft at every decision step and the kinematic step must run some 50 times faster than the
 JSBSim one. Without the build the same file runs interpreted, with the same results bit for
-bit (``math.hypot`` stays Python's own).
+bit (distances are ``sqrt(x * x + y * y)`` on both paths).
 """
 
 from __future__ import annotations
@@ -19,12 +19,11 @@ import math
 
 import cython
 import numpy as np
-from cython.cimports.libc.math import atan2, cos, fabs, sin
+from cython.cimports.libc.math import atan2, cos, fabs, sin, sqrt
 
 from recon_env.geometry import TWO_PI, bearing
 from recon_env.scenario import AirThreat, GroundThreat, KillModel
 
-_hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
 _PI = math.pi
 
 
@@ -83,7 +82,9 @@ class GroundSite(Threat):
 
     def assess(self, east: cython.double, north: cython.double,
                altitude: cython.double) -> tuple[int, float, bool]:
-        d: cython.double = _hypot(east - self.east, north - self.north)
+        de: cython.double = east - self.east
+        dn: cython.double = north - self.north
+        d: cython.double = sqrt(de * de + dn * dn)
         level = (3 if d <= self._engagement else 2 if d <= self._tracking
                  else 1 if d <= self._detection else 0)
         return level, d, d <= 1.25 * self._tracking
@@ -148,7 +149,9 @@ class EnemyAircraft(Threat):
             te: cython.double
             tn: cython.double
             te, tn = self.route[self.index]
-            if _hypot(te - east, tn - north) < speed * dt * 2.0:
+            de: cython.double = te - east
+            dn: cython.double = tn - north
+            if sqrt(de * de + dn * dn) < speed * dt * 2.0:
                 self.index = (self.index + 1) % len(self.route)
             goal = self.route[self.index]
         if goal is not None:
@@ -173,7 +176,8 @@ class EnemyAircraft(Threat):
         two_pi: cython.double = TWO_PI
         de: cython.double = east - self.east
         dn: cython.double = north - self.north
-        d: cython.double = _hypot(_hypot(de, dn), altitude - self.altitude)
+        da: cython.double = altitude - self.altitude
+        d: cython.double = sqrt(de * de + dn * dn + da * da)
         off: cython.double = fabs((atan2(de, dn) - self.heading + pi) % two_pi - pi)
         in_cone: cython.bint = off <= self._radar_cone / 2.0
         level = (0 if not in_cone else 3 if d <= self._weapon_range

@@ -17,7 +17,8 @@ Compiled by ``setup.py`` (Cython, pure-Python mode: :class:`Blue` and :class:`Wo
 extension types with typed attributes, the per-step helpers C methods on C doubles), because
 the kinematic step must run some 50 times faster than the JSBSim one and the interpreted
 mission logic alone costs more than that budget. The ``.py`` file runs unchanged without the
-build, with the same results bit for bit (``math.hypot`` stays Python's own; other math is the
+build, with the same results bit for bit (distances are ``sqrt(x * x + y * y)``, correctly
+rounded on both paths, where ``math.hypot`` would be CPython's own algorithm; other math is the
 libm that Python calls too).
 """
 
@@ -28,7 +29,7 @@ from collections.abc import Sequence
 
 import cython
 import numpy as np
-from cython.cimports.libc.math import atan2, exp, fabs, isfinite
+from cython.cimports.libc.math import atan2, exp, fabs, isfinite, sqrt
 
 from recon_env.flight import FlightModel, Setpoint, StartState, make_flight_model
 from recon_env.geometry import TWO_PI
@@ -41,7 +42,6 @@ TIERS = ("detected", "classified", "reported", "returned")
 OUTCOMES = ("success", "aborted", "shot_down", "crashed", "fuel_out", "nan_state", "envelope",
             "timeout")
 Command = tuple[int, int, int, Setpoint | None]
-_hypot = math.hypot  # CPython's own algorithm, which libm's hypot need not match bit for bit
 _PI = math.pi
 # the flag slots, by name (recon_env.vocabulary.FLAG_INDEX is the one table of them)
 _TARGET_DETECTED = cython.declare(cython.Py_ssize_t, FLAG_INDEX["target_detected"])
@@ -239,7 +239,9 @@ class World:
                 Setpoint((heading + pi) % two_pi - pi, alt, speed), dt)
             e1: cython.double = s.east
             n1: cython.double = s.north
-            b.distance_flown += _hypot(e1 - e0, n1 - n0)
+            de: cython.double = e1 - e0
+            dn: cython.double = n1 - n0
+            b.distance_flown += sqrt(de * de + dn * dn)
             b.sensor_narrow = sensor == 1
         self.time += dt
         if self.air:
@@ -285,7 +287,7 @@ class World:
             target_n: cython.double = self.target[1]
             de: cython.double = target_e - e
             dn: cython.double = target_n - n
-            d_target: cython.double = _hypot(de, dn)
+            d_target: cython.double = sqrt(de * de + dn * dn)
             heading: cython.double = s.heading
             off: cython.double = fabs((atan2(de, dn) - heading + pi) % two_pi - pi)
             field_of_view: cython.double = sensor.field_of_view
@@ -304,7 +306,9 @@ class World:
             home_e: cython.double = sc.home.east
             home_n: cython.double = sc.home.north
             comms_range: cython.double = sc.comms.range
-            if _hypot(home_e - e, home_n - n) <= comms_range:
+            he: cython.double = home_e - e
+            hn: cython.double = home_n - n
+            if sqrt(he * he + hn * hn) <= comms_range:
                 b.transmit_s += dt
                 transmit_s: cython.double = sc.comms.transmit_s
                 self.reported = b.transmit_s >= transmit_s
@@ -333,7 +337,9 @@ class World:
         e: cython.double = s.east
         n: cython.double = s.north
         home_radius: cython.double = sc.home.radius
-        if _hypot(home_e - e, home_n - n) > home_radius:
+        de: cython.double = home_e - e
+        dn: cython.double = home_n - n
+        if sqrt(de * de + dn * dn) > home_radius:
             return
         if self.reported:
             b.returned, b.outcome = True, "returned"
@@ -364,7 +370,7 @@ class World:
         two_pi: cython.double = TWO_PI
         de: cython.double = e - east
         dn: cython.double = n - north
-        d: cython.double = _hypot(de, dn)
+        d: cython.double = sqrt(de * de + dn * dn)
         return d <= radius or (d <= 2.5 * radius and fabs(
             (atan2(de, dn) - heading + pi) % two_pi - pi) > pi / 2)
 
@@ -408,7 +414,9 @@ class World:
         north: cython.double = n
         home_e: cython.double = home.east
         home_n: cython.double = home.north
-        d_home: cython.double = _hypot(home_e - east, home_n - north)
+        he: cython.double = home_e - east
+        hn: cython.double = home_n - north
+        d_home: cython.double = sqrt(he * he + hn * hn)
         cruise_speed: cython.double = b.spec.cruise_speed
         cruise_burn: cython.double = lim.cruise_burn_kg_s
         bingo_margin: cython.double = lim.bingo_margin
@@ -425,7 +433,9 @@ class World:
         flags[_TARGET_CLASSIFIED] = self.classified
         flags[_TARGET_REPORTED] = self.reported
         flags[_ROUTE_COMPLETE] = b.waypoint >= len(sc.route.waypoints)
-        flags[_IN_SEARCH_AREA] = _hypot(area_e - east, area_n - north) <= area_radius
+        ae: cython.double = area_e - east
+        an: cython.double = area_n - north
+        flags[_IN_SEARCH_AREA] = sqrt(ae * ae + an * an) <= area_radius
         flags[_AT_BASE] = d_home <= home_radius
         flags[_IN_COMMS_RANGE] = d_home <= comms_range
         flags[_THREAT_DETECTED] = level >= 1
@@ -504,7 +514,9 @@ class World:
         tn: cython.double = self.target[1]
         guard, nearest = None, math.inf
         for g in self.ground:
-            d: cython.double = _hypot(g.east - te, g.north - tn)
+            ge: cython.double = g.east - te
+            gn: cython.double = g.north - tn
+            d: cython.double = sqrt(ge * ge + gn * gn)
             if d <= g.spec.engagement_radius and d < nearest:
                 guard, nearest = g.name, d
         return guard
