@@ -23,7 +23,6 @@ COMPILED = [
     "recon_env/flight/base.py",
     "recon_env/flight/kinematic.py",
     "recon_env/threats.py",
-    "recon_env/guidance.py",
     "recon_env/world.py",
     "recon_env/observation.py",
     "recon_env/env.py",

@@ -43,51 +43,52 @@ def kills(kill: KillModel, engaged_s: float, dt: float, rng: np.random.Generator
 
 @cython.cclass
 class Threat:
-    """What both threat kinds share: a name, a position, a kill model."""
+    """What both threat kinds share: a name, a position, a kill model (C fields declared in
+    ``threats.pxd``)."""
 
-    is_air = False
-    name = cython.declare(object, visibility="public")
-    kill = cython.declare(object, visibility="public")
-    spec = cython.declare(object, visibility="public")
-    east = cython.declare(cython.double, visibility="public")
-    north = cython.declare(cython.double, visibility="public")
-    altitude = cython.declare(cython.double, visibility="public")
-
-    def __init__(self, name: str, kill: KillModel):
-        self.name, self.kill = name, kill
+    def __init__(self, name: str, kill: KillModel, is_air: bool):
+        self.name, self.kill, self.is_air = name, kill, is_air
         self.east = self.north = self.altitude = 0.0
+        self.last_range, self.last_near = math.inf, False
 
     def assess(self, east: float, north: float, altitude: float) -> tuple[int, float, bool]:
         """(level, range, near) this threat holds on an aircraft at that position."""
+        level = self.assess_c(east, north, altitude)
+        return level, self.last_range, self.last_near
+
+    @cython.cfunc
+    def assess_c(self, east: cython.double, north: cython.double,
+                 altitude: cython.double) -> cython.int:
+        """The level on an aircraft at that position; range and near go to ``last_range`` and
+        ``last_near`` (the compiled world reads them without a tuple)."""
         raise NotImplementedError
 
 
 @cython.cclass
 class GroundSite(Threat):
-    # the spec's radii (a frozen dataclass), read once as C doubles
-    _detection = cython.declare(cython.double)
-    _tracking = cython.declare(cython.double)
-    _engagement = cython.declare(cython.double)
+    """A SAM site: concentric detection, tracking and engagement rings (the spec's radii, read
+    once as C doubles)."""
 
     def __init__(self, spec: GroundThreat):
-        super().__init__(spec.name, spec.kill)
+        super().__init__(spec.name, spec.kill, False)
         self.spec = spec
-        self._detection = spec.detection_radius
-        self._tracking = spec.tracking_radius
-        self._engagement = spec.engagement_radius
+        self.detection_radius = spec.detection_radius
+        self.tracking_radius = spec.tracking_radius
+        self.engagement_radius = spec.engagement_radius
 
     def reset(self, rng: np.random.Generator) -> None:
         de, dn = _jitter(rng, self.spec.jitter)
         self.east, self.north = self.spec.east + de, self.spec.north + dn
 
-    def assess(self, east: cython.double, north: cython.double,
-               altitude: cython.double) -> tuple[int, float, bool]:
+    @cython.cfunc
+    def assess_c(self, east: cython.double, north: cython.double,
+                 altitude: cython.double) -> cython.int:
         de: cython.double = east - self.east
         dn: cython.double = north - self.north
         d: cython.double = sqrt(de * de + dn * dn)
-        level = (3 if d <= self._engagement else 2 if d <= self._tracking
-                 else 1 if d <= self._detection else 0)
-        return level, d, d <= 1.25 * self._tracking
+        self.last_range, self.last_near = d, d <= 1.25 * self.tracking_radius
+        return (3 if d <= self.engagement_radius else 2 if d <= self.tracking_radius
+                else 1 if d <= self.detection_radius else 0)
 
 
 @cython.cclass
@@ -96,20 +97,11 @@ class EnemyAircraft(Threat):
     a controllable one takes a red command each step
     (:data:`recon_env.vocabulary.RED_MODES`)."""
 
-    is_air = True
     MAX_TURN_RATE = math.radians(9.0)
-    route = cython.declare(list, visibility="public")
-    index = cython.declare(cython.Py_ssize_t, visibility="public")
-    heading = cython.declare(cython.double, visibility="public")
-    # the spec's numbers (a frozen dataclass), read once as C doubles
-    _speed = cython.declare(cython.double)
-    _radar_range = cython.declare(cython.double)
-    _track_range = cython.declare(cython.double)
-    _weapon_range = cython.declare(cython.double)
-    _radar_cone = cython.declare(cython.double)
 
     def __init__(self, spec: AirThreat):
-        super().__init__(spec.name, spec.kill)
+        super().__init__(spec.name, spec.kill, True)
+        # the spec's numbers (a frozen dataclass), read once as C doubles
         self.spec = spec
         self._speed = spec.speed
         self._radar_range = spec.radar_range
@@ -170,8 +162,9 @@ class EnemyAircraft(Threat):
         self.east = east + step * sin(heading)
         self.north = north + step * cos(heading)
 
-    def assess(self, east: cython.double, north: cython.double,
-               altitude: cython.double) -> tuple[int, float, bool]:
+    @cython.cfunc
+    def assess_c(self, east: cython.double, north: cython.double,
+                 altitude: cython.double) -> cython.int:
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
         de: cython.double = east - self.east
@@ -180,6 +173,6 @@ class EnemyAircraft(Threat):
         d: cython.double = sqrt(de * de + dn * dn + da * da)
         off: cython.double = fabs((atan2(de, dn) - self.heading + pi) % two_pi - pi)
         in_cone: cython.bint = off <= self._radar_cone / 2.0
-        level = (0 if not in_cone else 3 if d <= self._weapon_range
-                 else 2 if d <= self._track_range else 1 if d <= self._radar_range else 0)
-        return level, d, d <= 1.25 * self._radar_range
+        self.last_range, self.last_near = d, d <= 1.25 * self._radar_range
+        return (0 if not in_cone else 3 if d <= self._weapon_range
+                else 2 if d <= self._track_range else 1 if d <= self._radar_range else 0)

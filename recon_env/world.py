@@ -13,30 +13,36 @@ reached tiers detected/classified/reported plus the mean over aircraft of each a
 part (returned tier, success bonuses, minus its exposure penalty); with one aircraft this is
 the single-agent mission score.
 
-Compiled by ``setup.py`` (Cython, pure-Python mode: :class:`Blue` and :class:`World` are
-extension types with typed attributes, the per-step helpers C methods on C doubles), because
-the kinematic step must run some 50 times faster than the JSBSim one and the interpreted
-mission logic alone costs more than that budget. The ``.py`` file runs unchanged without the
-build, with the same results bit for bit (distances are ``sqrt(x * x + y * y)``, correctly
-rounded on both paths, where ``math.hypot`` would be CPython's own algorithm; other math is the
-libm that Python calls too).
+Guidance is the world's own: one branch per manoeuvre (:meth:`World._guide`) turns the
+manoeuvre channel's value into heading, altitude and speed setpoints.
+
+Compiled by ``setup.py`` (Cython, pure-Python mode): :class:`Blue` and :class:`World` are
+extension types whose state is C fields declared in ``world.pxd`` (the scenario's numbers read
+once at construction, aircraft state as C doubles, per-threat views acquired once), guidance and
+mission logic are C methods, and :meth:`World.step_behaviour` is a C-callable step, so the
+compiled episode runner drives this same code without building a Python object per step.
+The kinematic step must run some 50 times faster than the JSBSim one (1-1.5 us per decision
+step here, measured with ``benchmarks/rollout_speed.py``). The ``.py`` file runs unchanged
+without the build, with the same results bit for bit (distances are ``sqrt(x * x + y * y)``,
+correctly rounded on both paths; other math is the libm that Python calls too).
 """
 
 from __future__ import annotations
 
 import math
+from array import array
 from collections.abc import Sequence
 
 import cython
 import numpy as np
 from cython.cimports.libc.math import atan2, exp, fabs, isfinite, sqrt
 
-from recon_env.flight import FlightModel, Setpoint, StartState, make_flight_model
+from recon_env.flight import AircraftState, FlightModel, Setpoint, StartState, make_flight_model
+from recon_env.flight.kinematic import KinematicFlightModel
 from recon_env.geometry import TWO_PI
-from recon_env.guidance import GUIDANCE
 from recon_env.scenario import Agent, Scenario
-from recon_env.threats import EnemyAircraft, GroundSite, kills
-from recon_env.vocabulary import FLAG_INDEX
+from recon_env.threats import EnemyAircraft, GroundSite, Threat, kills
+from recon_env.vocabulary import FLAG_INDEX, MANOEUVRE_INDEX
 
 TIERS = ("detected", "classified", "reported", "returned")
 OUTCOMES = ("success", "aborted", "shot_down", "crashed", "fuel_out", "nan_state", "envelope",
@@ -70,55 +76,53 @@ def search_pattern(scenario: Scenario) -> list[tuple[float, float]]:
         ends = [(area.east - half, area.north + dn), (area.east + half, area.north + dn)]
         points.extend(ends if i % 2 == 0 else ends[::-1])
     return points
+# the manoeuvre channel's values, by name (recon_env.vocabulary.MANOEUVRES is the one table)
+_FOLLOW_ROUTE = cython.declare(cython.int, MANOEUVRE_INDEX["follow_route"])
+_GOTO_SEARCH_AREA = cython.declare(cython.int, MANOEUVRE_INDEX["goto_search_area"])
+_SEARCH_AREA = cython.declare(cython.int, MANOEUVRE_INDEX["search_area"])
+_ORBIT_TARGET = cython.declare(cython.int, MANOEUVRE_INDEX["orbit_target"])
+_EVADE_THREAT = cython.declare(cython.int, MANOEUVRE_INDEX["evade_threat"])
+_AVOID_THREAT_ZONE = cython.declare(cython.int, MANOEUVRE_INDEX["avoid_threat_zone"])
+_RETURN_TO_BASE = cython.declare(cython.int, MANOEUVRE_INDEX["return_to_base"])
+_CLIMB = cython.declare(cython.int, MANOEUVRE_INDEX["climb"])
+_DESCEND = cython.declare(cython.int, MANOEUVRE_INDEX["descend"])
 
 
 @cython.cclass
 class Blue:
-    """One blue recon aircraft: its flight model and its own share of the mission state."""
-
-    spec = cython.declare(object, visibility="public")
-    flight = cython.declare(object, visibility="public")
-    name = cython.declare(object, visibility="public")
-    n_threats = cython.declare(cython.Py_ssize_t, visibility="public")
-    flags = cython.declare(object, visibility="public")
-    state = cython.declare(object, visibility="public")
-    waypoint = cython.declare(cython.Py_ssize_t, visibility="public")
-    search_index = cython.declare(cython.Py_ssize_t, visibility="public")
-    dwell_s = cython.declare(cython.double, visibility="public")
-    transmit_s = cython.declare(cython.double, visibility="public")
-    sensor_narrow = cython.declare(cython.bint, visibility="public")
-    hold_altitude = cython.declare(object, visibility="public")
-    exposure_s = cython.declare(list, visibility="public")
-    distance_flown = cython.declare(cython.double, visibility="public")
-    outcome = cython.declare(object, visibility="public")
-    killed_by = cython.declare(object, visibility="public")
-    returned = cython.declare(cython.bint, visibility="public")
-    aborted = cython.declare(cython.bint, visibility="public")
-    fuel_low = cython.declare(cython.bint, visibility="public")
-    left_home = cython.declare(cython.bint, visibility="public")
-    bonus = cython.declare(tuple, visibility="public")
-    threat_level = cython.declare(cython.Py_ssize_t, visibility="public")
-    levels = cython.declare(list, visibility="public")
-    ranges = cython.declare(list, visibility="public")
-    near = cython.declare(list, visibility="public")
-    engaged_s = cython.declare(list, visibility="public")
+    """One blue recon aircraft: its flight model and its own share of the mission state (C
+    fields declared in ``world.pxd``)."""
 
     def __init__(self, spec: Agent, flight: FlightModel, n_threats: int):
         self.spec, self.flight, self.name = spec, flight, spec.name
+        self.kinematic = flight if isinstance(flight, KinematicFlightModel) else None
         self.n_threats = n_threats
+        self.cruise_speed, self.full_fuel_kg = spec.cruise_speed, spec.fuel_kg
         self.flags = np.zeros(len(FLAG_INDEX), dtype=np.int8)
+        # array.array, not numpy: read from Python (interpreted, or by the observation), an
+        # element is a Python float or int, as the compiled path's values become
+        self.levels = array("i", [0]) * n_threats
+        self.ranges = array("d", [math.inf]) * n_threats
+        self.near = array("b", [0]) * n_threats
+        self.engaged_s = array("d", [0.0]) * n_threats
+        self._flags, self._levels, self._ranges = self.flags, self.levels, self.ranges
+        self._near, self._engaged = self.near, self.engaged_s
+        self.manoeuvre = self.sensor = self.comms = 0
+        self.stepping = self.has_setpoint = False
+        self.sp_heading = self.sp_altitude = self.sp_speed = 0.0
 
     def reset(self, scenario: Scenario) -> None:
         sp = self.spec
-        self.state = self.flight.reset(StartState(
+        self._set_state(self.flight.reset(StartState(
             sp.east, sp.north, sp.altitude, sp.heading, sp.speed, sp.fuel_kg,
-            scenario.origin_lat_deg, scenario.origin_lon_deg))
+            scenario.origin_lat_deg, scenario.origin_lon_deg)))
         self.waypoint = 0
         self.search_index = -1
         self.dwell_s = self.transmit_s = 0.0
         self.sensor_narrow = False
-        self.hold_altitude = sp.altitude  # a float, or None while climbing or descending
-        self.exposure_s = [0.0, 0.0, 0.0]
+        # level manoeuvres hold hold_alt while holding; climbing or descending clears it
+        self.hold_alt, self.holding = sp.altitude, True
+        self.exposure = [0.0, 0.0, 0.0]
         self.distance_flown = 0.0
         self.outcome = None  # or why it ended: returned, shot_down, crashed, ...
         self.killed_by = None  # or the name of the threat that shot it down
@@ -127,10 +131,30 @@ class Blue:
         self.left_home = False  # has been outside the home radius this episode
         self.bonus = (0.0, 0.0)
         self.threat_level = 0
-        self.levels = [0] * self.n_threats
-        self.ranges = [math.inf] * self.n_threats
-        self.near = [False] * self.n_threats
-        self.engaged_s = [0.0] * self.n_threats
+        for i in range(self.n_threats):
+            self.levels[i], self.ranges[i], self.near[i], self.engaged_s[i] = 0, math.inf, 0, 0.0
+
+    def _set_state(self, s: AircraftState) -> None:
+        self.east, self.north, self.altitude = s.east, s.north, s.altitude
+        self.heading, self.speed, self.fuel_kg = s.heading, s.speed, s.fuel_kg
+        self.bank, self.pitch, self.climb_rate = s.bank, s.pitch, s.climb_rate
+
+    @property
+    def state(self) -> AircraftState:
+        """The aircraft's state after the last decision step, as a new AircraftState."""
+        return AircraftState(self.east, self.north, self.altitude, self.heading, self.speed,
+                             self.fuel_kg, bank=self.bank, pitch=self.pitch,
+                             climb_rate=self.climb_rate)
+
+    @property
+    def exposure_s(self) -> list[float]:
+        """Seconds spent at threat levels detected, tracked, engaged."""
+        return list(self.exposure)
+
+    @property
+    def hold_altitude(self) -> float | None:
+        """The altitude level manoeuvres hold, or None while climbing or descending."""
+        return self.hold_alt if self.holding else None
 
     @property
     def active(self) -> bool:
@@ -140,22 +164,6 @@ class Blue:
 @cython.cclass
 class World:
     """Blue recon aircraft on a reconnaissance mission among ground and airborne threats."""
-
-    scenario = cython.declare(object, visibility="public")
-    dt = cython.declare(cython.double, visibility="public")
-    ground = cython.declare(list, visibility="public")
-    air = cython.declare(list, visibility="public")
-    threats = cython.declare(list, visibility="public")
-    blues = cython.declare(list, visibility="public")
-    search_points = cython.declare(list, visibility="public")
-    rng = cython.declare(object, visibility="public")
-    target = cython.declare(tuple, visibility="public")
-    time = cython.declare(cython.double, visibility="public")
-    detected = cython.declare(cython.bint, visibility="public")
-    classified = cython.declare(cython.bint, visibility="public")
-    reported = cython.declare(cython.bint, visibility="public")
-    outcome = cython.declare(object, visibility="public")
-    score = cython.declare(cython.double, visibility="public")
 
     def __init__(self, scenario: Scenario, flight_model: str | FlightModel = "kinematic",
                  decision_hz: float = 1.0, **flight_kwargs: float):
@@ -173,11 +181,47 @@ class World:
                       for a in scenario.agents]
         self.search_points = search_pattern(scenario)
         self.rng = np.random.default_rng(0)
+        self._read_scenario(scenario)
+        self.time = self.score = 0.0
+        self.target_east = self.target_north = 0.0
+        self.detected = self.classified = self.reported = False
+        self.outcome = None
+
+    def _read_scenario(self, sc: Scenario) -> None:
+        """The scenario's numbers as C values (the scenario is read-only once the world has it)."""
+        lim, home, area, sensor, w = sc.limits, sc.home, sc.search_area, sc.sensor, sc.score
+        self._min_alt, self._max_alt = lim.min_altitude, lim.max_altitude
+        self._min_speed, self._max_speed = lim.min_speed, lim.max_speed
+        self._time_limit = lim.time_limit_s
+        self._cruise_burn, self._bingo_margin = lim.cruise_burn_kg_s, lim.bingo_margin
+        self._reserve = lim.reserve_fuel_kg
+        self._home_e, self._home_n, self._home_radius = home.east, home.north, home.radius
+        self._comms_range, self._transmit_need = sc.comms.range, sc.comms.transmit_s
+        self._area_e, self._area_n, self._area_radius = area.east, area.north, area.radius
+        self._fov, self._detect_range = sensor.field_of_view, sensor.detect_range
+        self._classify_range, self._dwell_need = sensor.classify_range, sensor.dwell_s
+        self._wide_dwell_rate = sensor.wide_dwell_rate
+        self._capture_radius = sc.route.capture_radius
+        # flat (east, north, altitude) and (east, north) rows, as array.array for Python floats
+        self._route = array("d", [x for wp in sc.route.waypoints for x in wp[:3]])
+        self._n_route = len(sc.route.waypoints)
+        self._search = array("d", [x for point in self.search_points for x in point])
+        self._n_search = len(self.search_points)
+        self._w_detected, self._w_classified = w.detected, w.classified
+        self._w_reported, self._w_returned, self._w_aborted = w.reported, w.returned, w.aborted
+        self._w_exposure, self._exposure_scale = w.exposure, w.exposure_scale_s
+        self._l1, self._l2, self._l3 = w.exposure_level_weights
+        self._w_fuel, self._w_time = w.fuel, w.time
 
     @property
     def flight(self) -> FlightModel:
         """The lead aircraft's flight model."""
         return self.blues[0].flight
+
+    @property
+    def target(self) -> tuple[float, float]:
+        """The target's east, north (m) this episode."""
+        return self.target_east, self.target_north
 
     # ------------------------------------------------------------------ episode
     def reset(self, rng: np.random.Generator) -> None:
@@ -187,11 +231,13 @@ class World:
         area = sc.search_area
         if area.randomize_target:
             r, a = area.radius * 0.9 * math.sqrt(rng.random()), rng.random() * 2.0 * math.pi
-            self.target = (area.east + r * math.sin(a), area.north + r * math.cos(a))
+            self.target_east, self.target_north = (area.east + r * math.sin(a),
+                                                   area.north + r * math.cos(a))
         else:
-            self.target = (area.target_east, area.target_north)
+            self.target_east, self.target_north = area.target_east, area.target_north
         for t in self.threats:
             t.reset(rng)
+        b: Blue
         for b in self.blues:
             b.reset(sc)
         self.time = 0.0
@@ -211,50 +257,91 @@ class World:
         """
         if self.outcome is not None:
             raise RuntimeError("step() after the episode ended; call reset()")
-        lim, dt = self.scenario.limits, self.dt
+        b: Blue
+        for b, command in zip(self.blues, commands, strict=True):
+            b.stepping = b.outcome is None
+            if b.stepping:
+                manoeuvre, sensor, comms, setpoint = command
+                if not 0 <= manoeuvre < len(MANOEUVRE_INDEX):
+                    raise ValueError(f"manoeuvre must be 0-{len(MANOEUVRE_INDEX) - 1}, "
+                                     f"got {manoeuvre!r}")
+                b.manoeuvre, b.sensor, b.comms = manoeuvre, sensor == 1, comms == 1
+                b.has_setpoint = setpoint is not None
+                if b.has_setpoint:
+                    b.sp_heading, b.sp_altitude = setpoint.heading, setpoint.altitude
+                    b.sp_speed = setpoint.speed
+        return self._advance(red_commands)
+
+    @cython.ccall
+    def step_behaviour(self, manoeuvre: cython.int, sensor: cython.int,
+                       comms: cython.int) -> cython.double:
+        """``step([(manoeuvre, sensor, comms, None)])`` of a one-aircraft world, callable from C
+        without building a tuple (the compiled episode runner's step): the same code path."""
+        if self.outcome is not None:
+            raise RuntimeError("step() after the episode ended; call reset()")
+        if len(self.blues) != 1 or not 0 <= manoeuvre < len(MANOEUVRE_INDEX):
+            raise ValueError("step_behaviour: one aircraft and a manoeuvre of MANOEUVRES")
+        b: Blue = self.blues[0]
+        b.stepping, b.has_setpoint = True, False
+        b.manoeuvre, b.sensor, b.comms = manoeuvre, sensor == 1, comms == 1
+        return self._advance(None)
+
+    @cython.cfunc
+    def _advance(self, red_commands: object) -> cython.double:
+        """The decision step of every aircraft whose ``stepping`` is set, and of the threats."""
+        dt: cython.double = self.dt
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
         b: Blue
+        kin: KinematicFlightModel
+        t: EnemyAircraft
         alt: cython.double
         speed: cython.double
+        heading: cython.double
         lo: cython.double
         hi: cython.double
         e0: cython.double
         n0: cython.double
-        active = [(b, c) for b, c in zip(self.blues, commands, strict=True)
-                  if b.outcome is None]
-        for b, (manoeuvre, sensor, _, setpoint) in active:
-            sp = setpoint if setpoint is not None else GUIDANCE[manoeuvre](self, b)
+        de: cython.double
+        dn: cython.double
+        for b in self.blues:
+            if not b.stepping:
+                continue
+            if not b.has_setpoint:
+                self._guide(b)
             # min(max(x, lo), hi) spelt as its two conditionals (same result, NaN included)
-            alt, lo, hi = sp.altitude, lim.min_altitude, lim.max_altitude
+            alt, lo, hi = b.sp_altitude, self._min_alt, self._max_alt
             alt = lo if lo > alt else alt
             alt = hi if hi < alt else alt
-            speed, lo, hi = sp.speed, lim.min_speed, lim.max_speed
+            speed, lo, hi = b.sp_speed, self._min_speed, self._max_speed
             speed = lo if lo > speed else speed
             speed = hi if hi < speed else speed
-            s = b.state
-            e0, n0 = s.east, s.north
-            heading: cython.double = sp.heading
-            s = b.state = b.flight.advance(
-                Setpoint((heading + pi) % two_pi - pi, alt, speed), dt)
-            e1: cython.double = s.east
-            n1: cython.double = s.north
-            de: cython.double = e1 - e0
-            dn: cython.double = n1 - n0
+            heading = (b.sp_heading + pi) % two_pi - pi
+            e0, n0 = b.east, b.north
+            if b.kinematic is not None:
+                kin = b.kinematic
+                kin.fly(heading, alt, speed, dt)
+                b.east, b.north, b.altitude, b.heading = kin.east, kin.north, kin.altitude, \
+                    kin.heading
+                b.speed, b.fuel_kg, b.bank, b.climb_rate = kin.speed, kin.fuel_kg, kin.bank, \
+                    kin.climb_rate
+                b.pitch = kin.pitch
+            else:
+                b._set_state(b.flight.advance(Setpoint(heading, alt, speed), dt))
+            de, dn = b.east - e0, b.north - n0
             b.distance_flown += sqrt(de * de + dn * dn)
-            b.sensor_narrow = sensor == 1
+            b.sensor_narrow = b.sensor == 1
         self.time += dt
-        if self.air:
-            reds = red_commands or {}
-            for t in self.air:
-                mode = reds.get(t.name, 0)
-                t.move(dt, mode, self._chase(t) if mode == 1 else None)
-        for b, command in active:
-            self._mission(b, command[2] == 1)
-        for b, _ in active:
-            if b.outcome is None:
+        for t in self.air:
+            mode = 0 if red_commands is None else red_commands.get(t.name, 0)
+            t.move(dt, mode, self._chase(t) if mode == 1 else None)
+        for b in self.blues:
+            if b.stepping:
+                self._mission(b, b.comms == 1)
+        for b in self.blues:
+            if b.stepping and b.outcome is None:
                 self._threats(b)
-        if self.time >= lim.time_limit_s - 1e-9:
+        if self.time >= self._time_limit - 1e-9:
             for b in self.blues:
                 if b.outcome is None:
                     b.outcome = "timeout"
@@ -262,190 +349,308 @@ class World:
             if b.outcome is None:
                 break
         else:  # no aircraft flies on
-            self.outcome = self._team_outcome(active)
+            self.outcome = self._team_outcome()
         previous: cython.double = self.score
         self.score = self._score()
         return self.score - previous
+
+    # ------------------------------------------------------------------ guidance
+    @cython.cfunc
+    def _guide(self, b: Blue) -> cython.void:
+        """The env's own guidance: the manoeuvre's heading, altitude and speed setpoints, into
+        ``b.sp_*`` (one branch per manoeuvre, in :data:`recon_env.vocabulary.MANOEUVRES`'s
+        order)."""
+        m: cython.int = b.manoeuvre
+        if m == _FOLLOW_ROUTE:
+            if b.waypoint >= self._n_route:
+                self._hold_course(b)
+            else:
+                b.hold_alt, b.holding = self._route[3 * b.waypoint + 2], True
+                self._toward(b, self._route[3 * b.waypoint], self._route[3 * b.waypoint + 1],
+                             b.hold_alt)
+        elif m == _GOTO_SEARCH_AREA:
+            self._toward(b, self._area_e, self._area_n, self._level(b))
+        elif m == _SEARCH_AREA:
+            self._search_area(b)
+        elif m == _ORBIT_TARGET:
+            self._orbit_target(b)
+        elif m == _EVADE_THREAT:
+            self._evade_threat(b)
+        elif m == _AVOID_THREAT_ZONE:
+            self._avoid_threat_zone(b)
+        elif m == _RETURN_TO_BASE:
+            self._toward(b, self._home_e, self._home_n, self._level(b))
+        elif m == _CLIMB or m == _DESCEND:
+            b.holding = False  # level manoeuvres latch wherever the climb or descent stops
+            b.sp_heading, b.sp_speed = b.heading, b.cruise_speed
+            b.sp_altitude = self._max_alt if m == _CLIMB else self._min_alt
+        else:  # hold_course
+            self._hold_course(b)
+
+    @cython.cfunc
+    def _level(self, b: Blue) -> cython.double:
+        """The altitude a level manoeuvre holds: latched when levelling off after a climb or
+        descent (re-targeting the current altitude every step would let the aircraft creep)."""
+        if not b.holding:
+            b.hold_alt, b.holding = b.altitude, True
+        return b.hold_alt
+
+    @cython.cfunc
+    def _toward(self, b: Blue, e: cython.double, n: cython.double,
+                altitude: cython.double) -> cython.void:
+        b.sp_heading = atan2(e - b.east, n - b.north)
+        b.sp_altitude, b.sp_speed = altitude, b.cruise_speed
+
+    @cython.cfunc
+    def _hold_course(self, b: Blue) -> cython.void:
+        b.sp_heading, b.sp_altitude, b.sp_speed = b.heading, self._level(b), b.cruise_speed
+
+    @cython.cfunc
+    def _search_area(self, b: Blue) -> cython.void:
+        """The lawnmower pattern, from the nearest of its points (the first of equals)."""
+        i: cython.Py_ssize_t
+        de: cython.double
+        dn: cython.double
+        d: cython.double
+        best: cython.double = 0.0
+        if b.search_index < 0:
+            for i in range(self._n_search):
+                de, dn = self._search[2 * i] - b.east, self._search[2 * i + 1] - b.north
+                d = sqrt(de * de + dn * dn)
+                if i == 0 or d < best:
+                    best, b.search_index = d, i
+        self._toward(b, self._search[2 * b.search_index], self._search[2 * b.search_index + 1],
+                     self._level(b))
+
+    @cython.cfunc
+    def _orbit_target(self, b: Blue) -> cython.void:
+        """Clockwise orbit at 0.6 x classification range, target on the right wing."""
+        if not self.detected:
+            self._hold_course(b)
+            return
+        pi: cython.double = _PI
+        radius: cython.double = 0.6 * self._classify_range
+        de: cython.double = b.east - self.target_east
+        dn: cython.double = b.north - self.target_north
+        d: cython.double = sqrt(de * de + dn * dn)
+        outward: cython.double = atan2(de, dn)
+        correction: cython.double = 1.5 * (d - radius) / radius
+        correction = -pi / 3 if -pi / 3 > correction else correction
+        correction = pi / 2 if pi / 2 < correction else correction
+        b.sp_heading = outward + pi / 2 + correction
+        b.sp_altitude, b.sp_speed = self._level(b), 0.8 * b.cruise_speed
+
+    @cython.cfunc
+    def _evade_threat(self, b: Blue) -> cython.void:
+        """Fly straight away from the threat holding the highest level (nearest first) at full
+        speed; enemy aircraft close by count even before they detect us."""
+        i: cython.Py_ssize_t
+        best: cython.Py_ssize_t = -1
+        t: Threat
+        for i in range(b.n_threats):
+            t = self.threats[i]
+            if b._levels[i] > 0 or (t.is_air and b._near[i]):
+                if best < 0 or b._levels[i] > b._levels[best] or (
+                        b._levels[i] == b._levels[best] and b._ranges[i] < b._ranges[best]):
+                    best = i
+        if best < 0:
+            self._hold_course(b)
+            return
+        t = self.threats[best]
+        b.sp_heading = atan2(b.east - t.east, b.north - t.north)
+        b.sp_altitude, b.sp_speed = self._level(b), self._max_speed
+
+    @cython.cfunc
+    def _avoid_threat_zone(self, b: Blue) -> cython.void:
+        """Skirt the nearest ground site's tracking ring on the side nearer the current goal."""
+        pi: cython.double = _PI
+        two_pi: cython.double = TWO_PI
+        i: cython.Py_ssize_t
+        best: cython.Py_ssize_t = -1
+        g: GroundSite
+        margin: cython.double
+        best_margin: cython.double = 0.0
+        for i in range(len(self.ground)):  # the ground sites lead the threat list
+            if b._near[i]:
+                g = self.ground[i]
+                margin = b._ranges[i] - g.tracking_radius
+                if best < 0 or margin < best_margin:
+                    best, best_margin = i, margin
+        if best < 0:
+            self._hold_course(b)
+            return
+        g = self.ground[best]
+        ring: cython.double = 1.15 * g.tracking_radius
+        outward: cython.double = atan2(b.east - g.east, b.north - g.north)
+        goal_e: cython.double
+        goal_n: cython.double
+        if b.waypoint < self._n_route:  # the current goal: route, then search area, then home
+            goal_e, goal_n = self._route[3 * b.waypoint], self._route[3 * b.waypoint + 1]
+        elif not self.classified:
+            goal_e, goal_n = self._area_e, self._area_n
+        else:
+            goal_e, goal_n = self._home_e, self._home_n
+        to_goal: cython.double = atan2(goal_e - b.east, goal_n - b.north)
+        if fabs((to_goal - outward + pi) % two_pi - pi) < pi / 2:
+            b.sp_heading = to_goal  # the goal lies away: go
+            b.sp_altitude, b.sp_speed = self._level(b), b.cruise_speed
+            return
+        push: cython.double = 1.5 * (ring - b._ranges[best]) / ring
+        push = 0.0 if 0.0 > push else push
+        push = pi / 2 if pi / 2 < push else push
+        left: cython.double = outward - pi / 2 + push
+        right: cython.double = outward + pi / 2 - push
+        # the side nearer the goal; left on a tie
+        b.sp_heading = right if fabs((right - to_goal + pi) % two_pi - pi) < \
+            fabs((left - to_goal + pi) % two_pi - pi) else left
+        b.sp_altitude, b.sp_speed = self._level(b), b.cruise_speed
 
     # ------------------------------------------------------------------ mission logic
     @cython.cfunc
     def _mission(self, b: Blue, transmit: cython.bint) -> cython.void:
         """Faults, waypoints, sensor and comms of one aircraft."""
-        sc, s, dt = self.scenario, b.state, self.dt
-        e: cython.double = s.east
-        n: cython.double = s.north
-        if b.flight.fault is not None or not (isfinite(e) and isfinite(n)
-                                              and isfinite(s.altitude)):
-            b.outcome = b.flight.fault or "nan_state"
+        dt: cython.double = self.dt
+        e: cython.double = b.east
+        n: cython.double = b.north
+        fault = b.kinematic.fault if b.kinematic is not None else b.flight.fault
+        if fault is not None or not (isfinite(e) and isfinite(n) and isfinite(b.altitude)):
+            b.outcome = fault or "nan_state"
             return
         self._advance_waypoints(b)
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
+        de: cython.double
+        dn: cython.double
         if not self.classified:
-            sensor = sc.sensor
-            target_e: cython.double = self.target[0]
-            target_n: cython.double = self.target[1]
-            de: cython.double = target_e - e
-            dn: cython.double = target_n - n
+            de, dn = self.target_east - e, self.target_north - n
             d_target: cython.double = sqrt(de * de + dn * dn)
-            heading: cython.double = s.heading
-            off: cython.double = fabs((atan2(de, dn) - heading + pi) % two_pi - pi)
-            field_of_view: cython.double = sensor.field_of_view
-            in_fov: cython.bint = off <= field_of_view / 2.0
-            detect_range: cython.double = sensor.detect_range
-            classify_range: cython.double = sensor.classify_range
+            off: cython.double = fabs((atan2(de, dn) - b.heading + pi) % two_pi - pi)
+            in_fov: cython.bint = off <= self._fov / 2.0
             if not b.sensor_narrow and not self.detected and in_fov and \
-                    d_target <= detect_range:
+                    d_target <= self._detect_range:
                 self.detected = True
-            if self.detected and in_fov and d_target <= classify_range:
-                wide_dwell_rate: cython.double = sensor.wide_dwell_rate
-                b.dwell_s += dt if b.sensor_narrow else dt * wide_dwell_rate
-                dwell_s: cython.double = sensor.dwell_s
-                self.classified = b.dwell_s >= dwell_s
+            if self.detected and in_fov and d_target <= self._classify_range:
+                b.dwell_s += dt if b.sensor_narrow else dt * self._wide_dwell_rate
+                self.classified = b.dwell_s >= self._dwell_need
         if transmit and self.classified and not self.reported:
-            home_e: cython.double = sc.home.east
-            home_n: cython.double = sc.home.north
-            comms_range: cython.double = sc.comms.range
-            he: cython.double = home_e - e
-            hn: cython.double = home_n - n
-            if sqrt(he * he + hn * hn) <= comms_range:
+            de, dn = self._home_e - e, self._home_n - n
+            if sqrt(de * de + dn * dn) <= self._comms_range:
                 b.transmit_s += dt
-                transmit_s: cython.double = sc.comms.transmit_s
-                self.reported = b.transmit_s >= transmit_s
+                self.reported = b.transmit_s >= self._transmit_need
 
     @cython.cfunc
     def _threats(self, b: Blue) -> cython.void:
         """Threat levels, exposure, kills and the return home of one aircraft: success after
         the report, else an abort once it has left, turned home on bingo fuel and is back with
         no classified target to report (one that is classified may still report from base)."""
-        sc, dt = self.scenario, self.dt
+        dt: cython.double = self.dt
         i: cython.Py_ssize_t
+        t: Threat
         self._sense(b)
         if b.threat_level:
-            b.exposure_s[b.threat_level - 1] += dt
+            b.exposure[b.threat_level - 1] += dt
         if b.threat_level >= 3:  # some threat engages: each one that does may kill
-            levels, engaged = b.levels, b.engaged_s
-            for i, t in enumerate(self.threats):
-                if levels[i] >= 3:
-                    engaged[i] += dt
-                    if kills(t.kill, engaged[i], dt, self.rng):
+            for i in range(b.n_threats):
+                if b._levels[i] >= 3:
+                    b._engaged[i] += dt
+                    t = self.threats[i]
+                    if kills(t.kill, b._engaged[i], dt, self.rng):
                         b.outcome, b.killed_by = "shot_down", t.name
                         return
-        s = b.state
-        home_e: cython.double = sc.home.east
-        home_n: cython.double = sc.home.north
-        e: cython.double = s.east
-        n: cython.double = s.north
-        home_radius: cython.double = sc.home.radius
-        de: cython.double = home_e - e
-        dn: cython.double = home_n - n
-        if sqrt(de * de + dn * dn) > home_radius:
+        de: cython.double = self._home_e - b.east
+        dn: cython.double = self._home_n - b.north
+        if sqrt(de * de + dn * dn) > self._home_radius:
             return
         if self.reported:
             b.returned, b.outcome = True, "returned"
-            w = sc.score
-            b.bonus = (w.fuel * s.fuel_kg / b.spec.fuel_kg,
-                       w.time * max(0.0, 1.0 - self.time / sc.limits.time_limit_s))
+            unused: cython.double = 1.0 - self.time / self._time_limit
+            b.bonus = (self._w_fuel * b.fuel_kg / b.full_fuel_kg,
+                       self._w_time * (unused if unused > 0.0 else 0.0))
         elif b.fuel_low and b.left_home and not self.classified:  # nothing left to report
             b.aborted, b.outcome = True, "aborted"
 
-    def _team_outcome(self, ended_now: list) -> str:
+    def _team_outcome(self) -> str:
         if self.reported and any(b.returned for b in self.blues):
             return "success"
         if any(b.outcome == "timeout" for b in self.blues):
             return "timeout"
-        last = ended_now[-1][0] if ended_now else self.blues[-1]
+        last: Blue = self.blues[-1]
+        b: Blue
+        for b in reversed(self.blues):  # the last aircraft that flew this step
+            if b.stepping:
+                last = b
+                break
         return last.outcome or "timeout"
 
     @cython.cfunc
     def _passed(self, b: Blue, e: cython.double, n: cython.double) -> cython.bint:
         """Inside the capture radius, or close and already abeam or behind (no endless circling
         round a point inside the turn radius)."""
-        s = b.state
-        radius: cython.double = self.scenario.route.capture_radius
-        east: cython.double = s.east
-        north: cython.double = s.north
-        heading: cython.double = s.heading
+        radius: cython.double = self._capture_radius
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
-        de: cython.double = e - east
-        dn: cython.double = n - north
+        de: cython.double = e - b.east
+        dn: cython.double = n - b.north
         d: cython.double = sqrt(de * de + dn * dn)
         return d <= radius or (d <= 2.5 * radius and fabs(
-            (atan2(de, dn) - heading + pi) % two_pi - pi) > pi / 2)
+            (atan2(de, dn) - b.heading + pi) % two_pi - pi) > pi / 2)
 
     @cython.cfunc
     def _advance_waypoints(self, b: Blue) -> cython.void:
-        wps = self.scenario.route.waypoints
-        if b.waypoint < len(wps):
-            wp = wps[b.waypoint]
-            if self._passed(b, wp[0], wp[1]):
+        if b.waypoint < self._n_route:
+            if self._passed(b, self._route[3 * b.waypoint], self._route[3 * b.waypoint + 1]):
                 b.waypoint += 1
         if b.search_index >= 0:
-            point = self.search_points[b.search_index]
-            if self._passed(b, point[0], point[1]):
-                b.search_index = (b.search_index + 1) % len(self.search_points)
+            k: cython.Py_ssize_t = 2 * b.search_index
+            if self._passed(b, self._search[k], self._search[k + 1]):
+                b.search_index = (b.search_index + 1) % self._n_search
 
     @cython.cfunc
     def _sense(self, b: Blue) -> cython.void:
         """Threat levels on one aircraft and its condition flags from the current geometry."""
-        sc, s = self.scenario, b.state
-        e, n, alt = s.east, s.north, s.altitude
-        levels, ranges, nears = b.levels, b.ranges, b.near
-        level: cython.Py_ssize_t = 0
-        lv: cython.Py_ssize_t
+        e: cython.double = b.east
+        n: cython.double = b.north
+        level: cython.int = 0
+        lv: cython.int
         i: cython.Py_ssize_t
+        t: Threat
         near_air: cython.bint = False
         near_zone: cython.bint = False
-        near: cython.bint
-        for i, t in enumerate(self.threats):
-            lv, ranges[i], near = t.assess(e, n, alt)
-            levels[i], nears[i] = lv, near
+        for i in range(b.n_threats):
+            t = self.threats[i]
+            lv = t.assess_c(e, n, b.altitude)
+            b._levels[i], b._ranges[i], b._near[i] = lv, t.last_range, t.last_near
             if lv > level:
                 level = lv
-            if near:
+            if t.last_near:
                 if t.is_air:
                     near_air = True
                 else:
                     near_zone = True
         b.threat_level = level
-        home, area, lim = sc.home, sc.search_area, sc.limits
-        east: cython.double = e
-        north: cython.double = n
-        home_e: cython.double = home.east
-        home_n: cython.double = home.north
-        he: cython.double = home_e - east
-        hn: cython.double = home_n - north
+        he: cython.double = self._home_e - e
+        hn: cython.double = self._home_n - n
         d_home: cython.double = sqrt(he * he + hn * hn)
-        cruise_speed: cython.double = b.spec.cruise_speed
-        cruise_burn: cython.double = lim.cruise_burn_kg_s
-        bingo_margin: cython.double = lim.bingo_margin
-        reserve: cython.double = lim.reserve_fuel_kg
-        bingo: cython.double = (d_home / cruise_speed * cruise_burn * bingo_margin + reserve)
-        area_e: cython.double = area.east
-        area_n: cython.double = area.north
-        area_radius: cython.double = area.radius
-        home_radius: cython.double = home.radius
-        comms_range: cython.double = sc.comms.range
-        fuel: cython.double = s.fuel_kg
-        flags: cython.schar[::1] = b.flags  # slots by name: vocabulary.FLAG_INDEX
+        bingo: cython.double = (d_home / b.cruise_speed * self._cruise_burn * self._bingo_margin
+                                + self._reserve)
+        ae: cython.double = self._area_e - e
+        an: cython.double = self._area_n - n
+        flags: cython.schar[::1] = b._flags  # slots by name: vocabulary.FLAG_INDEX
         flags[_TARGET_DETECTED] = self.detected
         flags[_TARGET_CLASSIFIED] = self.classified
         flags[_TARGET_REPORTED] = self.reported
-        flags[_ROUTE_COMPLETE] = b.waypoint >= len(sc.route.waypoints)
-        ae: cython.double = area_e - east
-        an: cython.double = area_n - north
-        flags[_IN_SEARCH_AREA] = sqrt(ae * ae + an * an) <= area_radius
-        flags[_AT_BASE] = d_home <= home_radius
-        flags[_IN_COMMS_RANGE] = d_home <= comms_range
+        flags[_ROUTE_COMPLETE] = b.waypoint >= self._n_route
+        flags[_IN_SEARCH_AREA] = sqrt(ae * ae + an * an) <= self._area_radius
+        flags[_AT_BASE] = d_home <= self._home_radius
+        flags[_IN_COMMS_RANGE] = d_home <= self._comms_range
         flags[_THREAT_DETECTED] = level >= 1
         flags[_THREAT_TRACKED] = level >= 2
         flags[_THREAT_ENGAGED] = level >= 3
         flags[_AIRBORNE_THREAT_NEAR] = near_air
         flags[_NEAR_THREAT_ZONE] = near_zone
-        if d_home > home_radius:
+        if d_home > self._home_radius:
             b.left_home = True
-        if fuel < bingo:
+        if b.fuel_kg < bingo:
             b.fuel_low = True
         flags[_FUEL_LOW] = b.fuel_low
 
@@ -456,38 +661,23 @@ class World:
         if not seen:
             return None
         b = min(seen, key=lambda x: x.ranges[i])
-        return b.state.east, b.state.north
+        return b.east, b.north
 
     @cython.cfunc
     def _score(self) -> cython.double:
-        w = self.scenario.score
-        w_detected: cython.double = w.detected
-        w_classified: cython.double = w.classified
-        w_reported: cython.double = w.reported
-        w_returned: cython.double = w.returned
-        w_aborted: cython.double = w.aborted
-        w_exposure: cython.double = w.exposure
-        scale: cython.double = w.exposure_scale_s
-        total: cython.double = w_detected * self.detected + w_classified * self.classified \
-            + w_reported * self.reported
+        total: cython.double = self._w_detected * self.detected \
+            + self._w_classified * self.classified + self._w_reported * self.reported
         n: cython.Py_ssize_t = len(self.blues)
-        l1: cython.double
-        l2: cython.double
-        l3: cython.double
-        e1: cython.double
-        e2: cython.double
-        e3: cython.double
         b: Blue
-        l1, l2, l3 = w.exposure_level_weights
         for b in self.blues:
-            total += w_returned * b.returned / n
-            total += w_aborted * b.aborted / n
+            total += self._w_returned * b.returned / n
+            total += self._w_aborted * b.aborted / n
             if b.returned:
                 total += b.bonus[0] / n
                 total += b.bonus[1] / n
-            e1, e2, e3 = b.exposure_s
-            weighted: cython.double = 0 + l1 * e1 + l2 * e2 + l3 * e3  # as sum() adds
-            total -= w_exposure * (1.0 - exp(-weighted / scale)) / n
+            weighted: cython.double = 0 + self._l1 * b.exposure[0] + self._l2 * b.exposure[1] \
+                + self._l3 * b.exposure[2]  # as sum() adds
+            total -= self._w_exposure * (1.0 - exp(-weighted / self._exposure_scale)) / n
         return total
 
     def summary(self) -> dict:
@@ -510,14 +700,15 @@ class World:
     def target_guard(self) -> str | None:
         """The ground site whose engagement ring holds the target (the nearest if several), or
         None: such a target cannot be classified without flying into or along that ring."""
-        te: cython.double = self.target[0]
-        tn: cython.double = self.target[1]
+        te: cython.double = self.target_east
+        tn: cython.double = self.target_north
         guard, nearest = None, math.inf
+        g: GroundSite
         for g in self.ground:
             ge: cython.double = g.east - te
             gn: cython.double = g.north - tn
             d: cython.double = sqrt(ge * ge + gn * gn)
-            if d <= g.spec.engagement_radius and d < nearest:
+            if d <= g.engagement_radius and d < nearest:
                 guard, nearest = g.name, d
         return guard
 
@@ -527,6 +718,6 @@ class World:
             "exposure_s": dict(zip(("detected", "tracked", "engaged"), b.exposure_s,
                                    strict=True)),
             "killed_by": b.killed_by,
-            "fuel_used_kg": b.spec.fuel_kg - b.state.fuel_kg,
+            "fuel_used_kg": b.full_fuel_kg - b.fuel_kg,
             "distance_flown_m": b.distance_flown,
         }

@@ -9,8 +9,10 @@ Integration is explicit at ``physics_hz`` inside :meth:`advance`, on local float
 per-call overhead on 3-vectors would cost more than the arithmetic).
 
 Compiled by ``setup.py`` (Cython, pure-Python mode: the annotations below make the substep
-loop C doubles with libm calls), because the kinematic step must run some 50 times faster than
-the JSBSim one; interpreted, one substep costs about half a microsecond. Both paths give the
+loop C doubles with libm calls; ``kinematic.pxd`` declares the state and envelope as C fields
+and :meth:`KinematicFlightModel.fly` as a C method, which the compiled world and episode runner
+call without building Python objects), because the kinematic step must run some 50 times faster
+than the JSBSim one; interpreted, one substep costs about half a microsecond. Both paths give the
 same floats bit for bit (same operations in the same order; ``%`` keeps Python's semantics).
 """
 
@@ -124,7 +126,7 @@ class Envelope:
 @cython.inline
 @cython.boundscheck(False)
 @cython.wraparound(False)
-def _bilinear(table: cython.double[:], k: cython.Py_ssize_t, cols: cython.Py_ssize_t,
+def _bilinear(table: cython.double[::1], k: cython.Py_ssize_t, cols: cython.Py_ssize_t,
               x: cython.double, y: cython.double) -> cython.double:
     """Interpolate a row-major table in the cell whose lower-left entry is ``k``."""
     return ((1.0 - x) * (table[k] + y * (table[k + 1] - table[k]))
@@ -135,75 +137,120 @@ def _bilinear(table: cython.double[:], k: cython.Py_ssize_t, cols: cython.Py_ssi
 @cython.inline
 @cython.boundscheck(False)
 @cython.wraparound(False)
-def _lerp(column: cython.double[:], i: cython.Py_ssize_t, x: cython.double) -> cython.double:
+def _lerp(column: cython.double[::1], i: cython.Py_ssize_t, x: cython.double) -> cython.double:
     """Interpolate a per-row column between rows ``i`` and ``i + 1``."""
     return column[i] + x * (column[i + 1] - column[i])
 
 
+@cython.cclass
 class KinematicFlightModel:
-    """The kinematic backend of the :class:`~recon_env.flight.base.FlightModel` interface."""
+    """The kinematic backend of the :class:`~recon_env.flight.base.FlightModel` interface.
+
+    Its state lives in C doubles (declared in ``kinematic.pxd``), which the world reads
+    directly through :meth:`fly`; ``state`` builds an :class:`AircraftState` of them.
+    """
 
     def __init__(self, physics_hz: float = 10.0, envelope: Envelope | None = None):
         if physics_hz <= 0:
             raise ValueError(f"physics_hz must be positive, got {physics_hz}")
         self.physics_hz = physics_hz
-        self.envelope = envelope or Envelope()
-        self._burn = array("d", [b for row in self.envelope.burn_table_kg_s for b in row])
-        self._turn_burn = array("d", [b for row in self.envelope.turn_burn_table_kg_s for b in row])
-        self._climb_burn = array("d", self.envelope.climb_burn_kg_per_m)
-        self._accel_burn = array("d", self.envelope.accel_burn_kg_per_m)
-        self._credit = array("d", self.envelope.energy_credit_kg_per_m)
-        self.state = AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0)
-        self.fault: str | None = None
+        env = self.envelope = envelope or Envelope()
+        self._burn = array("d", [b for row in env.burn_table_kg_s for b in row])
+        self._turn_burn = array("d", [b for row in env.turn_burn_table_kg_s for b in row])
+        self._climb_burn = array("d", env.climb_burn_kg_per_m)
+        self._accel_burn = array("d", env.accel_burn_kg_per_m)
+        self._credit = array("d", env.energy_credit_kg_per_m)
+        self._min_speed, self._max_speed = env.min_speed, env.max_speed
+        self._g_tan_bank = G * math.tan(env.max_bank)
+        self._k_heading = env.heading_gain
+        self._k_altitude = env.altitude_gain
+        self._k_speed = env.speed_gain
+        self._min_climb, self._max_climb = -env.max_descent_rate, env.max_climb_rate
+        self._min_accel, self._max_accel = -env.max_decel, env.max_accel
+        self._cols = len(env.burn_table_kg_s[0])
+        self._top_row = len(env.burn_table_kg_s) - 2
+        self._alt_step = env.burn_altitude_step
+        self._speed_min = env.burn_speed_min
+        self._speed_step = env.burn_speed_step
+        self._idle = env.idle_burn_kg_s
+        self._duration, self._steps = 0.0, 1
+        self._set(AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0))
+        self.fault = None
+
+    def _set(self, s: AircraftState) -> None:
+        self.east, self.north, self.altitude = s.east, s.north, s.altitude
+        self.heading, self.speed, self.fuel_kg = s.heading, s.speed, s.fuel_kg
+        self.bank, self.pitch, self.climb_rate = s.bank, s.pitch, s.climb_rate
+
+    @property
+    def state(self) -> AircraftState:
+        """The current state, as a new :class:`AircraftState`."""
+        return AircraftState(self.east, self.north, self.altitude, self.heading, self.speed,
+                             self.fuel_kg, bank=self.bank, pitch=self.pitch,
+                             climb_rate=self.climb_rate)
 
     def reset(self, start: StartState) -> AircraftState:
         env = self.envelope
         speed = min(max(start.speed, env.min_speed), env.max_speed)
-        self.state = AircraftState(start.east, start.north, start.altitude,
-                                   wrap_angle(start.heading), speed, start.fuel_kg)
+        self._set(AircraftState(start.east, start.north, start.altitude,
+                                wrap_angle(start.heading), speed, start.fuel_kg))
         self.fault = None
         return self.state
 
     def advance(self, setpoint: Setpoint, duration: float) -> AircraftState:
         """Fly the setpoints for ``duration`` seconds (a whole number of physics steps)."""
-        env = self.envelope
-        s = self.state
-        steps: cython.Py_ssize_t = max(1, round(duration * self.physics_hz))
+        self.fly(setpoint.heading, setpoint.altitude, setpoint.speed, duration)
+        return self.state
+
+    @cython.ccall
+    @cython.boundscheck(False)
+    @cython.wraparound(False)
+    def fly(self, heading: cython.double, altitude: cython.double, speed: cython.double,
+            duration: cython.double) -> cython.void:
+        """Fly a heading, altitude and speed for ``duration`` seconds; the state fields (and
+        ``fault``) change in place."""
+        if duration != self._duration:  # Python's round() (half to even), once per duration
+            self._duration, self._steps = duration, max(1, round(duration * self.physics_hz))
+        steps: cython.Py_ssize_t = self._steps
         dt: cython.double = duration / steps
-        east: cython.double = s.east
-        north: cython.double = s.north
-        alt: cython.double = s.altitude
-        hdg: cython.double = s.heading
-        v: cython.double = s.speed
-        fuel: cython.double = s.fuel_kg
-        v_cmd: cython.double = min(max(setpoint.speed, env.min_speed), env.max_speed)
+        east: cython.double = self.east
+        north: cython.double = self.north
+        alt: cython.double = self.altitude
+        hdg: cython.double = self.heading
+        v: cython.double = self.speed
+        fuel: cython.double = self.fuel_kg
         # The loop is the hot path: locals only, and each min(max(x, lo), hi) is written as the
         # two conditionals it means (same result for NaN and signed zeros), so the arithmetic
         # is the same operations in the same order as the plain formulas.
+        v_cmd: cython.double = speed
+        lo: cython.double = self._min_speed
+        hi: cython.double = self._max_speed
+        v_cmd = lo if lo > v_cmd else v_cmd
+        v_cmd = hi if hi < v_cmd else v_cmd
         g: cython.double = G
         pi: cython.double = PI
         two_pi: cython.double = TWO_PI
-        g_tan_bank: cython.double = G * math.tan(env.max_bank)
-        sp_heading: cython.double = setpoint.heading
-        sp_altitude: cython.double = setpoint.altitude
-        k_heading: cython.double = env.heading_gain
-        k_altitude: cython.double = env.altitude_gain
-        k_speed: cython.double = env.speed_gain
-        min_climb: cython.double = -env.max_descent_rate
-        max_climb: cython.double = env.max_climb_rate
-        min_accel: cython.double = -env.max_decel
-        max_accel: cython.double = env.max_accel
-        burn: cython.double[:] = self._burn
-        turn_burn: cython.double[:] = self._turn_burn
-        cols: cython.Py_ssize_t = len(env.burn_table_kg_s[0])
-        top_row: cython.Py_ssize_t = len(env.burn_table_kg_s) - 2
-        alt_step: cython.double = env.burn_altitude_step
-        speed_min: cython.double = env.burn_speed_min
-        speed_step: cython.double = env.burn_speed_step
-        climb_burn: cython.double[:] = self._climb_burn
-        accel_burn: cython.double[:] = self._accel_burn
-        credit: cython.double[:] = self._credit
-        idle: cython.double = env.idle_burn_kg_s
+        g_tan_bank: cython.double = self._g_tan_bank
+        sp_heading: cython.double = heading
+        sp_altitude: cython.double = altitude
+        k_heading: cython.double = self._k_heading
+        k_altitude: cython.double = self._k_altitude
+        k_speed: cython.double = self._k_speed
+        min_climb: cython.double = self._min_climb
+        max_climb: cython.double = self._max_climb
+        min_accel: cython.double = self._min_accel
+        max_accel: cython.double = self._max_accel
+        burn: cython.double[::1] = self._burn
+        turn_burn: cython.double[::1] = self._turn_burn
+        cols: cython.Py_ssize_t = self._cols
+        top_row: cython.Py_ssize_t = self._top_row
+        alt_step: cython.double = self._alt_step
+        speed_min: cython.double = self._speed_min
+        speed_step: cython.double = self._speed_step
+        climb_burn: cython.double[::1] = self._climb_burn
+        accel_burn: cython.double[::1] = self._accel_burn
+        credit: cython.double[::1] = self._credit
+        idle: cython.double = self._idle
         rate: cython.double
         gain: cython.double
         x: cython.double
@@ -277,9 +324,9 @@ class KinematicFlightModel:
             fuel, self.fault = 0.0, "fuel_out"
         if alt <= 0.0:
             alt, self.fault = 0.0, "crashed"
-        self.state = AircraftState(east, north, alt, hdg, v, fuel,
-                                   bank=atan(turn * v / g), climb_rate=climb)
-        return self.state
+        self.east, self.north, self.altitude, self.heading = east, north, alt, hdg
+        self.speed, self.fuel_kg = v, fuel
+        self.bank, self.pitch, self.climb_rate = atan(turn * v / g), 0.0, climb
 
     def close(self) -> None:
         """Nothing to release."""
