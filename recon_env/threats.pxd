@@ -21,6 +21,8 @@ cdef class EnemyAircraft(Threat):
     cdef public list route
     cdef public Py_ssize_t index
     cdef public double heading
-    cdef double _speed, _radar_range, _track_range, _weapon_range, _radar_cone
+    cdef double[::1] _route  # the route's points, flat (east, north) pairs
+    cdef double _speed, _radar_range, _track_range, _weapon_range, _radar_cone, _max_turn_rate
 
     cdef int assess_c(self, double east, double north, double altitude)
+    cdef void move_c(self, double dt, int mode, bint has_chase, double chase_e, double chase_n)

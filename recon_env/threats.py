@@ -16,6 +16,7 @@ bit (distances are ``sqrt(x * x + y * y)`` on both paths).
 from __future__ import annotations
 
 import math
+from array import array
 
 import cython
 import numpy as np
@@ -50,6 +51,16 @@ class Threat:
         self.name, self.kill, self.is_air = name, kill, is_air
         self.east = self.north = self.altitude = 0.0
         self.last_range, self.last_near = math.inf, False
+
+    def __reduce__(self) -> tuple:
+        """Pickles with its state (a vector env's copy or a worker flies on from it)."""
+        return type(self), (self.spec,), self._state()
+
+    def _state(self) -> tuple:
+        return self.east, self.north, self.altitude, self.last_range, self.last_near
+
+    def __setstate__(self, state: tuple) -> None:
+        self.east, self.north, self.altitude, self.last_range, self.last_near = state[:5]
 
     def assess(self, east: float, north: float, altitude: float) -> tuple[int, float, bool]:
         """(level, range, near) this threat holds on an aircraft at that position."""
@@ -108,7 +119,9 @@ class EnemyAircraft(Threat):
         self._track_range = spec.track_range
         self._weapon_range = spec.weapon_range
         self._radar_cone = spec.radar_cone
+        self._max_turn_rate = self.MAX_TURN_RATE
         self.route = []
+        self._route = array("d")
         self.index = 0
         self.heading = 0.0
 
@@ -118,41 +131,57 @@ class EnemyAircraft(Threat):
         for e, n in s.route:
             de, dn = _jitter(rng, s.jitter)
             self.route.append((e + de, n + dn))
+        self._route = array("d", [x for point in self.route for x in point])  # flat, for C
         (self.east, self.north), self.altitude, self.index = self.route[0], s.altitude, 1
         self.heading = bearing(self.east, self.north, *self.route[1])
 
-    def move(self, dt: cython.double, mode: int = 0,
-             chase: tuple[float, float] | None = None) -> None:
+    def _state(self) -> tuple:
+        return (*Threat._state(self), list(self.route), self.index, self.heading)
+
+    def __setstate__(self, state: tuple) -> None:
+        Threat.__setstate__(self, state)
+        self.route, self.index, self.heading = state[5:]
+        self._route = array("d", [x for point in self.route for x in point])
+
+    def move(self, dt: float, mode: int = 0, chase: tuple[float, float] | None = None) -> None:
         """Fly one step: patrol (0), intercept ``chase`` (1; patrol when None), return to the
         first route point (2) or hold course (3)."""
+        if chase is None:
+            self.move_c(dt, mode, False, 0.0, 0.0)
+        else:
+            self.move_c(dt, mode, True, chase[0], chase[1])
+
+    @cython.cfunc
+    def move_c(self, dt: cython.double, mode: cython.int, has_chase: cython.bint,
+               chase_e: cython.double, chase_n: cython.double) -> cython.void:
+        """:meth:`move` on C values (``has_chase``: whether ``chase_e``, ``chase_n`` hold a
+        position to intercept)."""
         east: cython.double = self.east
         north: cython.double = self.north
         heading: cython.double = self.heading
         speed: cython.double = self._speed
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
-        if mode == 1 and chase is not None:
-            goal = chase
+        steer: cython.bint = True
+        goal_e: cython.double
+        goal_n: cython.double
+        if mode == 1 and has_chase:
+            goal_e, goal_n = chase_e, chase_n
         elif mode == 2:
-            goal = self.route[0]
+            goal_e, goal_n = self._route[0], self._route[1]
         elif mode == 3:
-            goal = None
+            steer = False
         else:
-            te: cython.double
-            tn: cython.double
-            te, tn = self.route[self.index]
-            de: cython.double = te - east
-            dn: cython.double = tn - north
+            de: cython.double = self._route[2 * self.index] - east
+            dn: cython.double = self._route[2 * self.index + 1] - north
             if sqrt(de * de + dn * dn) < speed * dt * 2.0:
                 self.index = (self.index + 1) % len(self.route)
-            goal = self.route[self.index]
-        if goal is not None:
+            goal_e, goal_n = self._route[2 * self.index], self._route[2 * self.index + 1]
+        if steer:
             # wrap_angle and min(max(err, -limit), limit), written out (same operations)
-            goal_e: cython.double = goal[0]
-            goal_n: cython.double = goal[1]
             err: cython.double = (atan2(goal_e - east, goal_n - north) - heading + pi) % two_pi \
                 - pi
-            limit: cython.double = self.MAX_TURN_RATE * dt
+            limit: cython.double = self._max_turn_rate * dt
             if -limit > err:
                 err = -limit
             if limit < err:

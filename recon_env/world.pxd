@@ -33,6 +33,7 @@ cdef class World:
     cdef public list ground, air, threats, blues, search_points
     cdef public object rng, outcome
     cdef public bint detected, classified, reported
+    cdef object _init_args  # World(...)'s arguments, for pickling
     # the scenario's numbers, read once as C values
     cdef double _min_alt, _max_alt, _min_speed, _max_speed, _time_limit
     cdef double _cruise_burn, _bingo_margin, _reserve

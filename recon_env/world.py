@@ -88,6 +88,12 @@ _CLIMB = cython.declare(cython.int, MANOEUVRE_INDEX["climb"])
 _DESCEND = cython.declare(cython.int, MANOEUVRE_INDEX["descend"])
 
 
+def _world(scenario: Scenario, flight_model: str | FlightModel, decision_hz: float,
+           flight_kwargs: dict[str, float]) -> World:
+    """A world built as ``World(...)`` was (what an unpickled world starts from)."""
+    return World(scenario, flight_model, decision_hz, **flight_kwargs)
+
+
 @cython.cclass
 class Blue:
     """One blue recon aircraft: its flight model and its own share of the mission state (C
@@ -133,6 +139,28 @@ class Blue:
         self.threat_level = 0
         for i in range(self.n_threats):
             self.levels[i], self.ranges[i], self.near[i], self.engaged_s[i] = 0, math.inf, 0, 0.0
+
+    def __reduce__(self) -> tuple:
+        """Pickles with its mission state (a vector env's copy or a worker flies on from it)."""
+        return type(self), (self.spec, self.flight, self.n_threats), (
+            self.state, self.waypoint, self.search_index, self.dwell_s, self.transmit_s,
+            self.sensor_narrow, list(self.exposure), self.distance_flown, self.outcome,
+            self.killed_by, self.returned, self.aborted, self.fuel_low, self.left_home,
+            self.bonus, self.threat_level, self.hold_alt, self.holding, self.flags.tolist(),
+            self.levels.tolist(), self.ranges.tolist(), self.near.tolist(),
+            self.engaged_s.tolist())
+
+    def __setstate__(self, state: tuple) -> None:
+        (s, self.waypoint, self.search_index, self.dwell_s, self.transmit_s, self.sensor_narrow,
+         exposure, self.distance_flown, self.outcome, self.killed_by, self.returned,
+         self.aborted, self.fuel_low, self.left_home, self.bonus, self.threat_level,
+         self.hold_alt, self.holding, flags, levels, ranges, near, engaged) = state
+        self._set_state(s)
+        self.exposure = exposure
+        self.flags[:] = flags  # in place: the typed views keep pointing at these arrays
+        for i in range(self.n_threats):
+            self.levels[i], self.ranges[i], self.near[i], self.engaged_s[i] = \
+                levels[i], ranges[i], near[i], engaged[i]
 
     def _set_state(self, s: AircraftState) -> None:
         self.east, self.north, self.altitude = s.east, s.north, s.altitude
@@ -182,10 +210,23 @@ class World:
         self.search_points = search_pattern(scenario)
         self.rng = np.random.default_rng(0)
         self._read_scenario(scenario)
+        self._init_args = (scenario, flight_model, decision_hz, flight_kwargs)
         self.time = self.score = 0.0
         self.target_east = self.target_north = 0.0
         self.detected = self.classified = self.reported = False
         self.outcome = None
+
+    def __reduce__(self) -> tuple:
+        """Pickles with its episode state (SuperSuit's vector envs copy an env by pickling)."""
+        return _world, self._init_args, (
+            self.ground, self.air, self.blues, self.rng, self.time, self.score,
+            self.target_east, self.target_north, self.detected, self.classified, self.reported,
+            self.outcome)
+
+    def __setstate__(self, state: tuple) -> None:
+        (self.ground, self.air, self.blues, self.rng, self.time, self.score, self.target_east,
+         self.target_north, self.detected, self.classified, self.reported, self.outcome) = state
+        self.threats = [*self.ground, *self.air]
 
     def _read_scenario(self, sc: Scenario) -> None:
         """The scenario's numbers as C values (the scenario is read-only once the world has it)."""
@@ -332,9 +373,14 @@ class World:
             b.distance_flown += sqrt(de * de + dn * dn)
             b.sensor_narrow = b.sensor == 1
         self.time += dt
+        mode: cython.int
         for t in self.air:
             mode = 0 if red_commands is None else red_commands.get(t.name, 0)
-            t.move(dt, mode, self._chase(t) if mode == 1 else None)
+            chase = self._chase(t) if mode == 1 else None
+            if chase is None:
+                t.move_c(dt, mode, False, 0.0, 0.0)
+            else:
+                t.move_c(dt, mode, True, chase[0], chase[1])
         for b in self.blues:
             if b.stepping:
                 self._mission(b, b.comms == 1)

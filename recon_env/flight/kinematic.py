@@ -177,6 +177,14 @@ class KinematicFlightModel:
         self._set(AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0))
         self.fault = None
 
+    def __reduce__(self) -> tuple:
+        """Pickles with its state (a vector env's copy or a worker flies on from it)."""
+        return type(self), (self.physics_hz, self.envelope), (self.state, self.fault)
+
+    def __setstate__(self, state: tuple) -> None:
+        s, self.fault = state
+        self._set(s)
+
     def _set(self, s: AircraftState) -> None:
         self.east, self.north, self.altitude = s.east, s.north, s.altitude
         self.heading, self.speed, self.fuel_kg = s.heading, s.speed, s.fuel_kg
