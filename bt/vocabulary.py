@@ -4,6 +4,11 @@ An environment publishes a vocabulary: named conditions, named actions on channe
 ``compose`` that turns the winning action of each channel into the env's action. Leaves of a
 tree are bound to it by name; an unknown name is a ``BindError`` at bind time, never a silent
 no-op.
+
+A vocabulary may also publish its leaves as a *table* (``FlatConditionSpec``,
+``FlatActionSpec``): every leaf then reads an int8 array of flags through a few slot numbers,
+so ``bt.program`` can compile a tree over it into flat arrays that ``bt.flat`` runs compiled.
+Its ``test``/``check`` must mean exactly what the table says.
 """
 
 from __future__ import annotations
@@ -13,7 +18,8 @@ from typing import Any, Protocol
 
 from bt.nodes import Node
 
-__all__ = ["ActionSpec", "BindError", "ConditionSpec", "Vocabulary", "check_names", "leaf_kind"]
+__all__ = ["ActionSpec", "BindError", "ConditionSpec", "FlatActionSpec", "FlatConditionSpec",
+           "Vocabulary", "check_names", "leaf_kind"]
 
 
 class ConditionSpec(Protocol):
@@ -36,6 +42,25 @@ class ActionSpec(Protocol):
     instant: bool
 
     def check(self, obs: Any) -> bool | None: ...
+
+
+class FlatConditionSpec(ConditionSpec, Protocol):
+    """A condition in table form: SUCCESS if ``flags[slot]`` else FAILURE."""
+
+    slot: int
+
+
+class FlatActionSpec(ActionSpec, Protocol):
+    """An action in table form, on an int8 array ``flags``: SUCCESS (no request) if
+    ``done_slot >= 0`` and ``flags[done_slot]``; else FAILURE (no request) if
+    ``applicable_slots`` is not empty and none of them is set; else it requests channel
+    ``channel_index`` (``vocabulary.channels[channel_index] == channel``), which takes ``value``
+    (an int >= 0) if this leaf wins it, and returns SUCCESS if ``instant`` else RUNNING."""
+
+    channel_index: int
+    value: int
+    done_slot: int  # -1: never done
+    applicable_slots: tuple[int, ...]  # empty: always applicable
 
 
 class Vocabulary(Protocol):

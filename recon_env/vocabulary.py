@@ -11,12 +11,17 @@ now (leaf FAILURE, no request), None to proceed: the leaf requests its channel a
 SUCCESS for instant actions (sensor, comms) or RUNNING for manoeuvres. Within one tick the
 first leaf to request a channel wins it; channels nobody requested take their defaults
 (``hold_course``, ``sensor_wide``, ``comms_silent``).
+
+Every leaf is a row of one table, from which its ``test``/``check`` is built: a condition's
+``slot`` in ``flags``; an action's ``channel_index``, ``value``, ``done_slot`` and
+``applicable_slots``. bt reads the same rows to compile trees into flat programs
+(``bt.vocabulary.FlatActionSpec`` states their meaning).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -90,19 +95,37 @@ def behaviour_command(action: Any, who: str) -> tuple[int, int, int]:
 
 @dataclass(frozen=True)
 class ConditionSpec:
+    """A condition: true when ``obs["flags"][slot]`` is set (``test`` is built from ``slot``)."""
+
     name: str
     meaning: str
-    test: Callable[[Mapping[str, Any]], bool]
+    slot: int
+    test: Callable[[Mapping[str, Any]], bool] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "test", _flag_test(self.slot))
 
 
 @dataclass(frozen=True)
 class ActionSpec:
+    """An action on channel ``channel`` (``CHANNELS[channel_index]``) that sets it to
+    ``value``. ``check`` is built from the slots: done (True) while ``flags[done_slot]`` is set
+    (-1: never), else not applicable (False) unless one of ``applicable_slots`` is set (empty:
+    always applicable), else None (proceed). bt's flat programs read the same fields."""
+
     name: str
     meaning: str
     channel: str
+    channel_index: int
     value: int
     instant: bool
-    check: Callable[[Mapping[str, Any]], bool | None]
+    done_slot: int = -1
+    applicable_slots: tuple[int, ...] = ()
+    check: Callable[[Mapping[str, Any]], bool | None] = field(init=False, repr=False,
+                                                              compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "check", _slot_check(self.done_slot, self.applicable_slots))
 
 
 def _flag_test(index: int) -> Callable[[Mapping[str, Any]], bool]:
@@ -112,46 +135,40 @@ def _flag_test(index: int) -> Callable[[Mapping[str, Any]], bool]:
     return test
 
 
-def _proceed(obs: Mapping[str, Any]) -> bool | None:
-    return None
-
-
-def _done_when(flag: str, unless: str | None = None) -> Callable[[Mapping[str, Any]], bool | None]:
-    """Done (True) when ``flag`` is set; not applicable (False) while ``unless`` is clear."""
-    i = FLAG_INDEX[flag]
-    j = FLAG_INDEX[unless] if unless else None
-
+def _slot_check(done: int, applicable: tuple[int, ...]) -> Callable[[Mapping[str, Any]],
+                                                                    bool | None]:
     def check(obs: Mapping[str, Any]) -> bool | None:
         flags = obs["flags"]
-        if flags[i]:
+        if done >= 0 and flags[done]:
             return True
-        if j is not None and not flags[j]:
-            return False
-        return None
+        for i in applicable:
+            if flags[i]:
+                return None
+        return False if applicable else None
 
     return check
 
 
-def _applicable_when(*flags: str) -> Callable[[Mapping[str, Any]], bool | None]:
-    idx = [FLAG_INDEX[f] for f in flags]
-
-    def check(obs: Mapping[str, Any]) -> bool | None:
-        f = obs["flags"]
-        return None if any(f[i] for i in idx) else False
-
-    return check
-
-
-_CHECKS: dict[str, Callable[[Mapping[str, Any]], bool | None]] = {
-    "follow_route": _done_when("route_complete"),
-    "goto_search_area": _done_when("in_search_area"),
-    "search_area": _done_when("target_detected"),
-    "orbit_target": _done_when("target_classified", unless="target_detected"),
-    "evade_threat": _applicable_when("threat_detected", "airborne_threat_near"),
-    "avoid_threat_zone": _applicable_when("near_threat_zone"),
-    "return_to_base": _done_when("at_base"),
-    "report_target": _done_when("target_reported", unless="target_classified"),
+# action -> (done when this flag is set, applicable only while one of these is set); others
+# always proceed
+_ACTION_FLAGS: dict[str, tuple[str | None, tuple[str, ...]]] = {
+    "follow_route": ("route_complete", ()),
+    "goto_search_area": ("in_search_area", ()),
+    "search_area": ("target_detected", ()),
+    "orbit_target": ("target_classified", ("target_detected",)),
+    "evade_threat": (None, ("threat_detected", "airborne_threat_near")),
+    "avoid_threat_zone": (None, ("near_threat_zone",)),
+    "return_to_base": ("at_base", ()),
+    "report_target": ("target_reported", ("target_classified",)),
 }
+
+
+def _action_slots(name: str, index: Mapping[str, int],
+                  table: Mapping[str, tuple[str | None, tuple[str, ...]]]
+                  ) -> tuple[int, tuple[int, ...]]:
+    """``(done_slot, applicable_slots)`` of an action, from its row of ``table``."""
+    done, applicable = table.get(name, (None, ()))
+    return (-1 if done is None else index[done]), tuple(index[f] for f in applicable)
 
 
 class Vocabulary:
@@ -161,14 +178,14 @@ class Vocabulary:
 
     def __init__(self) -> None:
         self.conditions: dict[str, ConditionSpec] = {
-            name: ConditionSpec(name, meaning, _flag_test(i))
-            for i, (name, meaning) in enumerate(FLAGS.items())}
+            name: ConditionSpec(name, meaning, FLAG_INDEX[name]) for name, meaning in FLAGS.items()}
         self.actions: dict[str, ActionSpec] = {}
-        for channel, table in zip(CHANNELS, (MANOEUVRES, SENSOR_MODES, COMMS_MODES), strict=True):
+        modes = (MANOEUVRES, SENSOR_MODES, COMMS_MODES)
+        for ch, (channel, table) in enumerate(zip(CHANNELS, modes, strict=True)):
             for value, (name, meaning) in enumerate(table.items()):
-                self.actions[name] = ActionSpec(name, meaning, channel, value,
-                                                instant=channel != "manoeuvre",
-                                                check=_CHECKS.get(name, _proceed))
+                self.actions[name] = ActionSpec(
+                    name, meaning, channel, ch, value, channel != "manoeuvre",
+                    *_action_slots(name, FLAG_INDEX, _ACTION_FLAGS))
         self._default = np.zeros(len(CHANNELS), dtype=np.int64)
 
     def default_action(self) -> np.ndarray:
@@ -214,15 +231,10 @@ RED_FLAGS: dict[str, str] = {
 RED_FLAG_INDEX = {name: i for i, name in enumerate(RED_FLAGS)}
 
 
-def _red_flag(name: str, done: bool) -> Callable[[Mapping[str, Any]], bool | None]:
-    i = RED_FLAG_INDEX[name]
-
-    def check(obs: Mapping[str, Any]) -> bool | None:
-        if obs["flags"][i]:
-            return True if done else None
-        return None if done else False
-
-    return check
+_RED_ACTION_FLAGS: dict[str, tuple[str | None, tuple[str, ...]]] = {
+    "intercept": (None, ("blue_detected",)),
+    "return_to_station": ("on_station", ()),
+}
 
 
 class RedVocabulary:
@@ -233,13 +245,11 @@ class RedVocabulary:
 
     def __init__(self) -> None:
         self.conditions: dict[str, ConditionSpec] = {
-            name: ConditionSpec(name, meaning, _flag_test(i))
-            for i, (name, meaning) in enumerate(RED_FLAGS.items())}
-        checks = {"intercept": _red_flag("blue_detected", done=False),
-                  "return_to_station": _red_flag("on_station", done=True)}
+            name: ConditionSpec(name, meaning, RED_FLAG_INDEX[name])
+            for name, meaning in RED_FLAGS.items()}
         self.actions: dict[str, ActionSpec] = {
-            name: ActionSpec(name, meaning, "manoeuvre", value, instant=False,
-                             check=checks.get(name, _proceed))
+            name: ActionSpec(name, meaning, "manoeuvre", 0, value, False,
+                             *_action_slots(name, RED_FLAG_INDEX, _RED_ACTION_FLAGS))
             for value, (name, meaning) in enumerate(RED_MODES.items())}
 
     def default_action(self) -> int:
