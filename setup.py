@@ -1,11 +1,14 @@
-"""Build the optional compiled core of recon_env (Cython, pure-Python mode).
+"""Build the optional compiled core of recon_env and bt's flat tree interpreter (Cython,
+pure-Python mode).
 
-The hot modules of the kinematic Recon-v0 step stay plain Python files, typed with Cython's
-pure-Python annotations; here they are compiled to extension modules placed beside their
+The hot modules of the kinematic Recon-v0 step and ``bt/flat.py`` stay plain Python files,
+typed with Cython's pure-Python annotations (``bt/flat.pxd`` declares the interpreter for
+other compiled modules); here they are compiled to extension modules placed beside their
 sources, which Python then imports first. Without Cython or a C compiler, or when a module
 fails to compile, the build warns in one line and installs the pure-Python package, which
-behaves bit for bit the same, only slower. ``RECON_PURE_PYTHON=1`` at run time ignores built
-modules (see ``recon_env._pure``).
+behaves bit for bit the same, only slower. ``RECON_PURE_PYTHON=1`` at run time ignores
+recon_env's built modules (see ``recon_env._pure``); ``bt.flat.is_compiled()`` says whether the
+interpreter runs compiled.
 """
 
 from __future__ import annotations
@@ -27,11 +30,13 @@ COMPILED = [
     "recon_env/world.py",
     "recon_env/observation.py",
     "recon_env/env.py",
+    "bt/flat.py",
 ]
 # No FMA contraction (GCC's default on FMA targets would change float results) nor fast-math:
 # the compiled modules must round exactly as the interpreter does.
 C_FLAGS = ["-O2", "-ffp-contract=off", "-fno-fast-math"]
-MANIFEST = "recon_env/_compiled.json"  # read by recon_env._pure to spot stale extensions
+# per package, read by recon_env._pure and bt.flat to spot stale extensions
+MANIFEST = "{package}/_compiled.json"
 
 
 def warn(reason: object) -> None:
@@ -55,14 +60,19 @@ class OptionalBuildExt(build_ext):
             self.write_manifest()
 
     def write_manifest(self) -> None:
-        """Record the hash of each compiled module's source beside the built package."""
-        record = {path[:-3].replace("/", "."): hashlib.sha256(Path(path).read_bytes()).hexdigest()
-                  for path in COMPILED if path[:-3].replace("/", ".") not in self.failed}
-        text = json.dumps(record, indent=1, sort_keys=True) + "\n"
-        for root in [self.build_lib, "."] if self.inplace else [self.build_lib]:
-            target = Path(root, MANIFEST)
-            target.parent.mkdir(parents=True, exist_ok=True)
-            target.write_text(text)
+        """Record the hash of each compiled module's source beside its built package."""
+        records: dict[str, dict[str, str]] = {path.partition("/")[0]: {} for path in COMPILED}
+        for path in COMPILED:
+            name = path[:-3].replace("/", ".")
+            if name not in self.failed:
+                records[path.partition("/")[0]][name] = hashlib.sha256(
+                    Path(path).read_bytes()).hexdigest()
+        for package, record in records.items():
+            text = json.dumps(record, indent=1, sort_keys=True) + "\n"
+            for root in [self.build_lib, "."] if self.inplace else [self.build_lib]:
+                target = Path(root, MANIFEST.format(package=package))
+                target.parent.mkdir(parents=True, exist_ok=True)
+                target.write_text(text)
 
     def build_extension(self, ext) -> None:
         try:

@@ -5,6 +5,9 @@ BT.CPP XML interchange, rendering, metrics and simplification. Knows nothing of 
     policy = bt.BTPolicy(tree, env.unwrapped.vocabulary)
     policy.reset(); action = policy(obs)
     episode = bt.play(env, tree, seed=0)   # one whole episode: return, steps, last info
+
+Over a vocabulary that publishes its leaves as a table, ``bt.compile_program(tree, vocab)``
+gives the tree as flat arrays, which ``bt.flat.FlatTree`` ticks compiled (docs/bt.md).
 """
 
 from bt.btcpp_xml import TreeXmlError, from_xml, to_xml
@@ -14,13 +17,22 @@ from bt.functions import FunctionVocabulary
 from bt.metrics import complexity, depth
 from bt.nodes import KINDS, Node, Tree, TreeStructureError, leaf, node
 from bt.policy import BTPolicy
+from bt.program import NotFlatError, Program, compile_program
 from bt.render import GraphvizError, render_ascii, statuses_at, to_dot, write_picture
 from bt.scripted import ScriptedVocabulary
 from bt.simplify import possible, prune, reductions, simplify
+from bt.slots import SlotVocabulary
 from bt.status import FAILURE, RUNNING, SUCCESS, Status
 from bt.team import TeamPolicy
 from bt.text import TreeSyntaxError, parse, parse_file, to_pretty, to_text
-from bt.vocabulary import ActionSpec, BindError, ConditionSpec, Vocabulary
+from bt.vocabulary import (
+    ActionSpec,
+    BindError,
+    ConditionSpec,
+    FlatActionSpec,
+    FlatConditionSpec,
+    Vocabulary,
+)
 
 __all__ = [
     "FAILURE",
@@ -31,10 +43,15 @@ __all__ = [
     "BTPolicy",
     "TeamPolicy",
     "ScriptedVocabulary",
+    "SlotVocabulary",
     "FunctionVocabulary",
     "BindError",
     "BoundTree",
     "ConditionSpec",
+    "FlatActionSpec",
+    "FlatConditionSpec",
+    "NotFlatError",
+    "Program",
     "Episode",
     "Policy",
     "Node",
@@ -46,6 +63,7 @@ __all__ = [
     "TreeXmlError",
     "Vocabulary",
     "bind",
+    "compile_program",
     "complexity",
     "depth",
     "from_xml",

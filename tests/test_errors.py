@@ -40,7 +40,7 @@ EXCEPTIONS = project_exceptions()
 def test_the_walk_finds_them():
     names = {c.__name__ for c in EXCEPTIONS}
     assert {"ScenarioError", "TreeSyntaxError", "ConfigError", "RunFolderError",
-            "GrammarError", "TreeXmlError", "BindError"} <= names
+            "GrammarError", "TreeXmlError", "BindError", "NotFlatError"} <= names
 
 
 @pytest.mark.parametrize("cls", EXCEPTIONS, ids=lambda c: c.__name__)
