@@ -2,7 +2,7 @@
 # Compiled callers `from bt.flat cimport FlatTree` and call tick_c without Python in the loop:
 # tick_c(flags) ticks the tree once on an int8 flag array (at least program.n_slots long),
 # returns the root status (bt.status ints), leaves in out_c[channel] the winning action's
-# value or -1, and (while counting) adds 1 to counts_c[node] for every node tick.
+# value or -1, and adds 1 to counts_c[node] for every node tick (node: preorder index).
 
 cimport cython
 
@@ -12,7 +12,6 @@ cdef class FlatTree:
     cdef readonly object program
     cdef readonly object out
     cdef readonly object counts
-    cdef public bint counting
     cdef long long[::1] out_c
     cdef long long[::1] counts_c
 

@@ -4,11 +4,12 @@
 
 Why our own compiled code: an episode ticks its tree once per step, and a compiled episode
 runner (the world's step in C) must not fall back into Python for the tree. ``bt.engine``'s
-closures cost ~0.1 us per node tick; this interpreter, compiled by ``setup.py`` (Cython,
-pure-Python mode, declarations in ``flat.pxd``), ticks the same trees some hundred times
-faster (``benchmarks/flat_speed.py``; docs/bt.md, "Flat programs"). The ``.py`` file also runs
-interpreted, with the same results; ``is_compiled()`` says which one is loaded, and a compiled
-module built from another version of the source warns on import (``stale_build()``).
+closures take ~80 ns per node tick in CPython; this interpreter, compiled by ``setup.py``
+(Cython, pure-Python mode, declarations in ``flat.pxd``), takes ~5 ns and no Python: 200 M
+node ticks per second on ``benchmarks/bt_speed.py``'s reactive tree, 17x bt.engine per tree
+tick (docs/bt.md, "Flat programs"). The ``.py`` file also runs interpreted, with the same
+results; ``is_compiled()`` says which one is loaded, and a compiled module built from another
+version of the source warns on import (``stale_build()``).
 
 ``FlatTree`` is a transliteration of ``bt.engine`` node kind by node kind: each closure's state
 is an entry of a per-node array, each ``tick``/``halt`` closure a branch of ``_tick``/``_halt``,
@@ -62,15 +63,14 @@ class FlatTree:
     runs one tree tick.
 
     After a tick, ``out[channel]`` holds the value of the action that won the channel, or -1;
-    composing with a vocabulary's defaults is the caller's job. While ``counting`` (off by
-    default: it costs up to half the speed of a tick), ``counts[i]`` counts the ticks of node
-    ``i`` (preorder), as ``bt.Trace.counts`` does. ``reset()`` between episodes, as
+    composing with a vocabulary's defaults is the caller's job. ``counts[i]`` counts the ticks
+    of node ``i`` (preorder) over the tree's life, as ``bt.Trace.counts`` does (counting costs
+    under 5% of a tick, so it is always on). ``reset()`` between episodes, as
     ``BoundTree.reset``.
     """
 
-    def __init__(self, program: Program, counting: bool = False) -> None:
+    def __init__(self, program: Program) -> None:
         self.program = program
-        self.counting = counting
         self.out = np.full(program.n_channels, -1, dtype=np.int64)
         self.counts = np.zeros(program.n_nodes, dtype=np.int64)
         self.out_c = self.out
@@ -91,7 +91,7 @@ class FlatTree:
 
     def tick(self, flags: np.ndarray) -> int:
         """One tree tick on ``flags`` (int8, at least ``program.n_slots`` long): the root status;
-        fills ``out`` (and ``counts``)."""
+        fills ``out`` and ``counts``."""
         if len(flags) < self._n_slots:
             raise ValueError(f"FlatTree.tick: {len(flags)} flags, the program reads "
                              f"{self._n_slots}")
@@ -171,8 +171,7 @@ class FlatTree:
             s = self._run_once(i)
         else:
             s = self._reset_on_tick(i)
-        if self.counting:
-            self.counts_c[i] += 1
+        self.counts_c[i] += 1
         return s
 
     def _action(self, i):

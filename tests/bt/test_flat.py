@@ -71,7 +71,7 @@ def crosscheck(flat: ModuleType, tree: bt.Node, episodes: list[list[np.ndarray]]
     the same status, actions and counts every tick; the status letters and the counts."""
     trace = bt.Trace(tree, record=False)
     bound = bt.bind(tree, VOCAB, trace)
-    ours = flat.FlatTree(compile_program(tree, VOCAB), counting=True)
+    ours = flat.FlatTree(compile_program(tree, VOCAB))
     letters = []
     for episode in episodes:
         bound.reset()
