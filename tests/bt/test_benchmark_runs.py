@@ -1,4 +1,5 @@
-"""The speed benchmark runs and its three engines agree (its timing is not asserted)."""
+"""The speed benchmark runs and its three engines and the flat interpreter agree (its timing is
+not asserted)."""
 
 import subprocess
 import sys
@@ -17,3 +18,5 @@ def test_bt_speed_benchmark_engines_agree():
     assert out.returncode == 0, out.stderr + out.stdout
     assert out.stdout.count("statuses and requests agree on all 300 ticks") == 2
     assert out.stdout.count("ours / py_trees = ") == 2
+    assert out.stdout.count("(the flat program's node tick counts too)") == 2
+    assert out.stdout.count("flat, C / ours = ") == 2
