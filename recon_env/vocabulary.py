@@ -135,16 +135,26 @@ def _flag_test(index: int) -> Callable[[Mapping[str, Any]], bool]:
     return test
 
 
+def _proceed(obs: Mapping[str, Any]) -> bool | None:
+    return None
+
+
 def _slot_check(done: int, applicable: tuple[int, ...]) -> Callable[[Mapping[str, Any]],
                                                                     bool | None]:
+    """The check of a row (every tick calls it: a row without slots never reads the flags)."""
+    if done < 0 and not applicable:
+        return _proceed
+
     def check(obs: Mapping[str, Any]) -> bool | None:
         flags = obs["flags"]
         if done >= 0 and flags[done]:
             return True
+        if not applicable:
+            return None
         for i in applicable:
             if flags[i]:
                 return None
-        return False if applicable else None
+        return False
 
     return check
 
