@@ -12,7 +12,9 @@ out-of-family suite (:mod:`recon_env.suite`: a row per file and one pooling them
 only, never for choosing a tree or a setting); ``--heldout N`` adds N held-out variants of each
 (:mod:`recon_env.variants`), each played on ``--heldout-seeds M`` seeds (default: ``--seeds``).
 Every tree plays the same seeds. Episodes run in a process pool with one warm env per worker
-and (scenario, flight model).
+and (scenario, flight model). On the kinematic model a tree flies by the compiled episode
+runner (:mod:`ge.fitnesses.runner`: the same records some ten times faster); ``--gym-loop``
+flies everything by ``bt.play``, the reference path (JSBSim and PPO entries always do).
 Writes ``compare.md`` and ``compare.csv`` (one row per tree, scenario label and flight model),
 ``pivot.md`` (success with its interval, a column per tree) and ``episodes.csv`` beside them,
 and prints the Markdown.
@@ -55,6 +57,7 @@ from tqdm import tqdm
 import bt
 import recon_env
 from baselines import load_tree, tree_path
+from ge.fitnesses.runner import EpisodeRunner, unavailable
 from recon_env.mission import MissionRecord
 from recon_env.scenario import Scenario, ScenarioError
 from recon_env.suite import CURRENT as SUITE_CURRENT
@@ -120,6 +123,7 @@ def wilson(successes: int, n: int) -> tuple[float, float]:
 
 ENV_POOL = 24  # warm envs kept per process, most recently used
 _ENVS: OrderedDict[tuple[Scenario, str], gymnasium.Env] = OrderedDict()
+_RUNNERS: dict[tuple[Scenario, str], tuple[gymnasium.Env, EpisodeRunner | None]] = {}
 _DECIDERS: dict[str, bt.Tree | bt.Policy] = {}  # parsed trees and loaded PPO policies
 
 
@@ -144,20 +148,37 @@ def warm_env(scenario: Scenario, flight_model: str) -> gymnasium.Env:
     else:
         _ENVS[key] = gymnasium.make("Recon-v0", scenario=scenario, flight_model=flight_model)
         while len(_ENVS) > ENV_POOL:
-            _ENVS.popitem(last=False)[1].close()
+            oldest, env = _ENVS.popitem(last=False)
+            _RUNNERS.pop(oldest, None)
+            env.close()
     return _ENVS[key]
 
 
-def play(subject: str | Entry, scenario: Scenario, flight_model: str, seed: int
-         ) -> MissionRecord:
-    """One episode of a tree (its text) or entry: its mission record. Envs, trees and
-    policies stay warm per process."""
+def warm_runner(scenario: Scenario, flight_model: str) -> EpisodeRunner | None:
+    """The compiled runner of the warm env, or None where it cannot fly it (JSBSim)."""
+    env = warm_env(scenario, flight_model)
+    kept = _RUNNERS.get((scenario, flight_model))
+    if kept is None or kept[0] is not env:
+        kept = _RUNNERS[scenario, flight_model] = (
+            env, EpisodeRunner(env) if unavailable(env) is None else None)
+    return kept[1]
+
+
+def play(subject: str | Entry, scenario: Scenario, flight_model: str, seed: int,
+         gym_loop: bool = False) -> MissionRecord:
+    """One episode of a tree (its text) or entry: its mission record, by the compiled runner
+    where it can fly (unless ``gym_loop``), else by ``bt.play``. Envs, trees and policies stay
+    warm per process."""
     entry = subject if isinstance(subject, Entry) else Entry("", subject)
-    episode = bt.play(warm_env(scenario, flight_model), _decider(entry), seed)
+    decider = _decider(entry)
+    fast = None if gym_loop or not isinstance(decider, bt.Node) else \
+        warm_runner(scenario, flight_model)
+    episode = (fast.play(decider, seed) if fast is not None
+               else bt.play(warm_env(scenario, flight_model), decider, seed))
     return MissionRecord.from_info(episode.info, scenario_kind(scenario))
 
 
-def _task(args: tuple[Entry, Scenario, str, int]) -> MissionRecord:
+def _task(args: tuple[Entry, Scenario, str, int, bool]) -> MissionRecord:
     return play(*args)
 
 
@@ -247,7 +268,8 @@ class Comparison:
 
 def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: Sequence[int],
                    flight_models: Sequence[str], workers: int = 1,
-                   pools: Mapping[str, str] | None = None, progress: bool = False) -> Comparison:
+                   pools: Mapping[str, str] | None = None, progress: bool = False,
+                   gym_loop: bool = False) -> Comparison:
     """Play every entry on every (scenario, flight model, seed); one row per entry, scenario
     label and flight model (scenarios sharing a label, such as held-out variants, are pooled),
     and every episode. ``scenarios`` are (label, scenario, its own seeds or None for
@@ -257,7 +279,7 @@ def run_comparison(entries: Sequence[Entry], scenarios: Sequence[Case], seeds: S
     cells = [(label, sc, seeds if own is None else own) for label, sc, own in scenarios]
     plan = [(i, fm, label, sc, seed) for i in range(len(entries)) for fm in flight_models
             for label, sc, cell_seeds in cells for seed in cell_seeds]
-    tasks = [(entries[i], sc, fm, seed) for i, fm, _, sc, seed in plan]
+    tasks = [(entries[i], sc, fm, seed, gym_loop) for i, fm, _, sc, seed in plan]
     missions: list[MissionRecord] = []
     with tqdm(total=len(tasks), desc="episodes", unit="ep", disable=not progress) as bar, \
             ProcessPoolExecutor(workers) if workers > 1 else nullcontext() as pool:
@@ -386,6 +408,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help="worker processes (0, the default: one per CPU, like ge's workers = 0)")
     ap.add_argument("--out", type=Path, default=Path("results/compare"))
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.add_argument("--gym-loop", action="store_true",
+                    help="fly every tree by the gym loop (the reference path), not the compiled "
+                         "episode runner")
     args = ap.parse_args(argv)
     try:
         return _compare(args)
@@ -426,7 +451,7 @@ def _compare(args: argparse.Namespace) -> int:
         pools = {sc.name: f"suite {args.suite} (all {len(suite)})" for sc in suite}
     workers = args.workers or os.cpu_count() or 1
     result = run_comparison(entries, cases, seeds, args.flight_models, workers, pools,
-                            progress=not args.quiet)
+                            progress=not args.quiet, gym_loop=args.gym_loop)
     md, csv_path = write_tables(result.rows, args.out)
     episodes_path = write_episodes(result.episodes, args.out)
     print(to_markdown(result.rows))

@@ -5,10 +5,12 @@ the core reaches it only through :mod:`ge.plugins`. :data:`PLUGIN` owns the ``[f
 schema (:class:`ReconSettings`), its defaults and checks (scenario names, flight models, the
 seed ranges of :mod:`recon_env.seeds`), and builds a warm env before generation 0.
 
-:class:`RolloutFitness` parses a phenotype (bt text form) into a tree, binds it with
-``bt.BTPolicy`` to the env's vocabulary (``env.unwrapped.vocabulary``) and plays one episode per
-(scenario, seed). Its fitness is the mean mission score (``info["mission"]["score"]`` at episode
-end, which equals the undiscounted return); the extra fields hold the success rate (outcome
+:class:`RolloutFitness` parses a phenotype (bt text form) into a tree and plays one episode per
+(scenario, seed): on a kinematic env by the compiled episode runner (:mod:`ge.fitnesses.runner`,
+the same records some ten times faster), elsewhere, or with ``episode_loop = "gym"``, by
+``bt.play`` with ``bt.BTPolicy`` bound to the env's vocabulary (``env.unwrapped.vocabulary``).
+Its fitness is the mean mission score (``info["mission"]["score"]`` at episode end, which
+equals the undiscounted return); the extra fields hold the success rate (outcome
 ``"success"``), the tree's complexity and depth (``bt.complexity``/``bt.depth``) and the
 per-episode details. The env is reached only through ``gymnasium.make(env_id, **kwargs)``; one
 env per scenario is built on first use and kept (warm) for every later evaluation in the same
@@ -43,11 +45,13 @@ import gymnasium
 import bt
 from ge.config import RunConfig, build_section, check
 from ge.errors import ConfigError
+from ge.fitnesses.runner import EpisodeRunner, unavailable
 from ge.fitnesses.trees import EpisodeFitness, check_test_seeds
 from recon_env.seeds import VARIANT_HELDOUT
 from recon_env.variants import FAMILY
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
+EPISODE_LOOPS = ("auto", "gym")  # auto: the compiled runner wherever it can fly the env
 
 
 class RolloutFitness(EpisodeFitness):
@@ -63,6 +67,7 @@ class RolloutFitness(EpisodeFitness):
         trim: bool = True,
         refine_flight_model: str = "jsbsim",
         validation_flight_model: str = "",
+        episode_loop: str = "auto",
     ) -> None:
         if not scenarios:
             raise ValueError("RolloutFitness needs at least one scenario")
@@ -74,7 +79,9 @@ class RolloutFitness(EpisodeFitness):
         self.trim = trim
         self.refine_flight_model = refine_flight_model
         self.validation_flight_model = validation_flight_model
+        self.episode_loop = episode_loop
         self._envs: dict[str, gymnasium.Env] = {}
+        self._runners: dict[str, tuple[gymnasium.Env, EpisodeRunner | None]] = {}
 
     @classmethod
     def from_settings(cls, s: ReconSettings) -> RolloutFitness:
@@ -85,14 +92,15 @@ class RolloutFitness(EpisodeFitness):
                 s.others_tree, s.trim, s.refine_flight_model, s.validation_flight_model)
         else:
             fitness = cls(s.env_id, s.scenarios, s.flight_model, s.max_steps, s.env_kwargs,
-                          s.trim, s.refine_flight_model, s.validation_flight_model)
+                          s.trim, s.refine_flight_model, s.validation_flight_model,
+                          s.episode_loop)
         fitness.test_seeds = tuple(range(s.test_seed, s.test_seed + s.test_episodes))
         return fitness
 
     def on_flight_model(self, flight_model: str) -> RolloutFitness:
         """The same fitness flown on another flight model (its envs built afresh)."""
         other = copy.copy(self)
-        other.flight_model, other._envs = flight_model, {}
+        other.flight_model, other._envs, other._runners = flight_model, {}, {}
         return other
 
     def refined(self) -> RolloutFitness:
@@ -116,7 +124,7 @@ class RolloutFitness(EpisodeFitness):
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
-        state["_envs"] = {}  # envs are rebuilt (once) in the receiving process
+        state["_envs"], state["_runners"] = {}, {}  # rebuilt (once) in the receiving process
         return state
 
     def cases(self, seeds: tuple[int, ...]) -> list[tuple[str, int]]:
@@ -134,7 +142,9 @@ class RolloutFitness(EpisodeFitness):
         if env is not None:
             self._envs[scenario] = env  # most recently used last
         while len(self._envs) > VARIANT_POOL + len(self.scenarios):
-            self._envs.pop(next(iter(self._envs))).close()
+            oldest = next(iter(self._envs))
+            self._runners.pop(oldest, None)
+            self._envs.pop(oldest).close()
         return env
 
     def env(self, scenario: str) -> gymnasium.Env:
@@ -155,10 +165,26 @@ class RolloutFitness(EpisodeFitness):
         """The env's vocabulary (the names a tree may use)."""
         return self.env(self.cases((0,))[0][0]).unwrapped.vocabulary
 
+    def runner(self, scenario: str) -> EpisodeRunner | None:
+        """The compiled runner of ``scenario``'s env, or None where the gym loop flies it
+        (``episode_loop = "gym"``, or :func:`~ge.fitnesses.runner.unavailable` says why)."""
+        env = self.env(scenario)
+        kept = self._runners.get(scenario)
+        if kept is None or kept[0] is not env:
+            fast = EpisodeRunner(env) if self.episode_loop == "auto" and \
+                unavailable(env) is None else None
+            kept = self._runners[scenario] = (env, fast)
+        return kept[1]
+
     def play(self, tree: bt.Tree | bt.Policy, scenario: Any, seed: int,
              trace: bt.Trace | None = None) -> bt.Episode:
-        """Fly one episode of ``tree`` (or of any :class:`bt.Policy`, e.g. a trained network)."""
+        """Fly one episode of ``tree`` (or of any :class:`bt.Policy`, e.g. a trained network):
+        by the compiled runner where it can (the same record), else by ``bt.play``."""
         env = self.env(scenario)
+        if isinstance(tree, bt.Node) and (trace is None or not trace.record):
+            fast = self.runner(scenario)
+            if fast is not None:
+                return fast.play(tree, seed, trace)
         return bt.play(env, tree, seed, env.unwrapped.vocabulary, trace)
 
     def episode(self, tree: bt.Tree, scenario: str, seed: int,
@@ -184,6 +210,7 @@ class RolloutFitness(EpisodeFitness):
         for env in self._envs.values():
             env.close()
         self._envs.clear()
+        self._runners.clear()
 
 
 class TeamRolloutFitness(RolloutFitness):
@@ -261,6 +288,7 @@ class ReconSettings:
     team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
     trim: bool = True  # the final tree: drop nodes while it scores no worse (describe)
+    episode_loop: str = "auto"  # "gym": never the compiled runner (the reference path)
     test_seed: int = 5000  # the final tree is played on these unseen seeds, reported last
     test_episodes: int = 0  # 0: none
 
@@ -289,6 +317,8 @@ class ReconPlugin:
         check(not s.team_prefix or ":" in s.env_id, p, "[fitness] env_id",
               '"module:function" of a parallel env when team_prefix is set', s.env_id)
         check_test_seeds(cfg, s.test_seed, s.test_episodes)
+        check(s.episode_loop in EPISODE_LOOPS, p, "[fitness] episode_loop",
+              f"one of {list(EPISODE_LOOPS)}", s.episode_loop)
         for key in ("flight_model", "refine_flight_model", "validation_flight_model"):
             value = getattr(s, key)
             check(value in FLIGHT_MODELS or (key == "validation_flight_model" and not value),

@@ -181,6 +181,18 @@ def test_compare_flies_the_suite_with_a_pooled_row(tmp_path):
     assert kinds == {sc.kind for sc in suite}
 
 
+def test_the_gym_loop_and_the_compiled_runner_write_the_same_episodes(tmp_path):
+    from baselines.compare import _RUNNERS
+
+    argv = ["--trees", "baseline", "classify_first", "--suite", "--seeds", "3", "--workers",
+            "1", "--quiet"]
+    assert main([*argv, "--out", str(tmp_path / "fast")]) == 0
+    assert any(runner is not None for _, runner in _RUNNERS.values())  # the runner flew
+    assert main([*argv, "--gym-loop", "--out", str(tmp_path / "gym")]) == 0
+    fast, gym = ((tmp_path / d / "episodes.csv").read_text() for d in ("fast", "gym"))
+    assert fast == gym and fast.count("\n") == 1 + 2 * 15 * 3
+
+
 def test_pivot_has_a_column_per_tree_and_a_row_per_scenario_and_model():
     from baselines.compare import to_pivot
 

@@ -73,6 +73,8 @@ kind = "santafe"
         ({"fitness": {"kind": "rollout", "flight_model": "glider"}, "evaluation": {
             "episodes": 1}}, "[fitness] flight_model must be one of"),
         ({"fitness": {"kind": "rollout"}}, "[evaluation] episodes must be >= 1 for a rollout"),
+        ({"fitness": {"kind": "rollout", "episode_loop": "fast"}, "evaluation": {
+            "episodes": 1}}, "[fitness] episode_loop must be one of ['auto', 'gym']"),
         ({"fitness": {"kind": "santafe", "steps": -5}}, "[fitness] steps must be >= 1"),
         ({"fitness": {"kind": "santafe", "moves": 3}}, "[fitness] unknown key 'moves'"),
         ({"fitness": {"kind": "rollout", "scenarios": "s1"}}, "[fitness] scenarios: expected"),

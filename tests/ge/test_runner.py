@@ -16,6 +16,7 @@ import bt
 import recon_env  # noqa: F401 (registers Recon-v0)
 from baselines import list_trees, load_tree
 from ge.fitnesses import runner
+from ge.fitnesses.recon import RolloutFitness
 from ge.grammar import load_grammar
 from ge.initialisation import Initialiser, InitSpec
 from ge.mapper import Mapper
@@ -104,3 +105,15 @@ def test_a_tree_over_another_vocabulary_is_refused():
         bt.compile_program(bt.parse("fallback(c, a)"), other)
     with pytest.raises(bt.BindError):
         runner.EpisodeRunner(env).play(bt.parse("fallback(c, a)"), 0)
+
+
+def test_the_rollout_fitness_and_its_description_are_the_same_on_both_loops():
+    phenotype = load_tree("classify_first")
+    fits, described = [], []
+    for loop in ("auto", "gym"):
+        fitness = RolloutFitness(scenarios=("scenario3", "scenario2~*"), episode_loop=loop)
+        assert (fitness.runner("scenario3") is None) == (loop == "gym")
+        fits.append(fitness(phenotype, (0, 1, 2)))
+        described.append(fitness.describe(phenotype, (0, 1)))
+    assert fits[0] == fits[1] and fits[0].extra["episodes"]
+    assert described[0] == described[1] and "trimmed" in described[0]
