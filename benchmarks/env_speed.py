@@ -5,9 +5,9 @@
 Runs a random policy at the default decision rate, and, side by side in the same run, the bare
 World (no Gymnasium observation building) so the cost of the env layer is visible as a ratio.
 Target (issue 2): at least 2,000 simulated seconds per wall second on scenario3.
-``--parts`` adds a breakdown of one env step: the median cost per call of the flight model's
-``advance``, the rest of ``World.step`` and the observation, timed by wrappers in a third run
-(medians, so that other load on a shared machine disturbs them little).
+``--parts`` adds a breakdown of one env step: the median cost per call of ``World.step`` and the
+observation, timed by wrappers in a third run, and of the kinematic model's ``fly`` called on
+its own (medians, so that other load on a shared machine disturbs them little).
 """
 
 from __future__ import annotations
@@ -73,23 +73,29 @@ def _timed(f: Callable, samples: list[int]) -> Callable:
 
 def parts(scenario: str, episodes: int) -> dict[str, float]:
     """Median us per call of env.step and its parts (wrappers cost ~0.1 us each)."""
-    samples: dict[str, list[int]] = {k: [] for k in ("step", "world", "advance", "observe")}
+    samples: dict[str, list[int]] = {k: [] for k in ("step", "world", "observe")}
 
     class TimedWorld(World):  # World may be an extension type, whose methods cannot be patched
         step = _timed(World.step, samples["world"])
 
-    originals = (recon_env.env.ReconEnv.step, recon_env.env.World, KinematicFlightModel.advance,
-                 recon_env.env.observe)
+    originals = (recon_env.env.ReconEnv.step, recon_env.env.World, recon_env.env.observe)
     recon_env.env.ReconEnv.step = _timed(originals[0], samples["step"])
     recon_env.env.World = TimedWorld
-    KinematicFlightModel.advance = _timed(originals[2], samples["advance"])
-    recon_env.env.observe = _timed(originals[3], samples["observe"])
+    recon_env.env.observe = _timed(originals[2], samples["observe"])
     try:
         run_env(scenario, episodes)
     finally:
-        (recon_env.env.ReconEnv.step, recon_env.env.World, KinematicFlightModel.advance,
-         recon_env.env.observe) = originals
-    return {k: statistics.median(v) / 1e3 for k, v in samples.items()}
+        recon_env.env.ReconEnv.step, recon_env.env.World, recon_env.env.observe = originals
+    out = {k: statistics.median(v) / 1e3 for k, v in samples.items()}
+    # the world flies the kinematic model through its C method fly(), called here directly
+    model, rng, times = KinematicFlightModel(), np.random.default_rng(0), []
+    for heading, altitude, speed in rng.uniform((-3.0, 500.0, 150.0), (3.0, 9000.0, 350.0),
+                                                (2000, 3)):
+        t = time.perf_counter_ns()
+        model.fly(heading, altitude, speed, 1.0)
+        times.append(time.perf_counter_ns() - t)
+    out["fly"] = statistics.median(times) / 1e3
+    return out
 
 
 def main() -> None:
@@ -110,9 +116,9 @@ def main() -> None:
           f"sim s per wall s: {'met' if s1 / w1 >= 2000 else 'NOT met'})")
     if args.parts:
         p = parts(args.scenario, args.episodes)
-        print(f"  one env step, median us per call: env.step {p['step']:.1f} = flight advance "
-              f"{p['advance']:.1f} + rest of World.step {p['world'] - p['advance']:.1f} + "
-              f"observation {p['observe']:.1f} + env layer "
+        print(f"  one env step, median us per call: env.step {p['step']:.1f} = World.step "
+              f"{p['world']:.1f} (of which the flight model's fly, alone, about {p['fly']:.1f}) "
+              f"+ observation {p['observe']:.1f} + env layer "
               f"{p['step'] - p['world'] - p['observe']:.1f}")
 
 

@@ -6,6 +6,9 @@
 2. The engine's own overhead per generation at population 500 with a free fitness
    (a CRC of the phenotype), against PonyGE2's 75-100 ms.
 3. Speed-up of evaluating one generation of recon rollouts on 2 workers vs 1.
+4. Wall time of one GE generation of recon rollouts (100 PTC2 trees x 30 episodes on scenario3,
+   2 workers) by the gym loop (``[fitness] episode_loop = "gym"``, the reference path) and by
+   the compiled episode runner (the default), with the same fitnesses asserted.
 """
 
 from __future__ import annotations
@@ -98,6 +101,7 @@ def overhead(generations: int) -> None:
         "init": {"min_size": 10, "max_size": 40, "max_depth": 12},
         "selection": {"elitism": 5},
         "variation": {"mutation_prob": 0.05},
+        "fitness": {"kind": "santafe"},  # required by the schema; the free fitness below flies
     }, "overhead")
 
     def free(phenotype: str, seeds: tuple[int, ...]) -> float:
@@ -143,6 +147,27 @@ def speedup(population: int, episodes: int, repeats: int) -> None:
           f"speed-up {t1 / t2:.2f}x (best of {repeats}, same fitnesses)")
 
 
+def generation(population: int, episodes: int) -> None:
+    from ge.fitnesses.recon import RolloutFitness
+
+    grammar = load_grammar("recon")
+    mapper = Mapper(grammar, max_depth=20)
+    pop = genomes(grammar, population, InitSpec(min_size=10, max_size=40, max_depth=12), seed=4)
+    seeds = tuple(range(100, 100 + episodes))
+    tasks = [(mapper(g).phenotype, seeds) for g in pop]
+    wall, values = {}, {}
+    for loop in ("gym", "auto"):
+        with PoolExecutor(RolloutFitness(scenarios=("scenario3",), episode_loop=loop), 2) as pool:
+            pool.map(tasks[:4])  # start both workers and their envs
+            t0 = time.perf_counter()
+            values[loop] = [f.value for f in pool.map(tasks)]
+            wall[loop] = time.perf_counter() - t0
+    assert values["gym"] == values["auto"], "the runner's fitnesses differ from the gym loop's"
+    print(f"4. one generation ({population} trees x {episodes} episodes, scenario3, kinematic, "
+          f"2 workers): gym loop {wall['gym']:.1f} s, compiled runner {wall['auto']:.1f} s, "
+          f"{wall['gym'] / wall['auto']:.1f}x faster (same fitnesses)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--generations", type=int, default=20)
@@ -150,11 +175,15 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=2)
     parser.add_argument("--repeats", type=int, default=2)
     parser.add_argument("--skip-rollouts", action="store_true")
+    parser.add_argument("--generation", type=int, nargs=2, default=(100, 30),
+                        metavar=("TREES", "EPISODES"), help="section 4's generation (0 0: skip)")
     args = parser.parse_args()
     mapping()
     overhead(args.generations)
     if not args.skip_rollouts:
         speedup(args.population, args.episodes, args.repeats)
+        if all(args.generation):
+            generation(*args.generation)
 
 
 if __name__ == "__main__":

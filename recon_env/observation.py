@@ -99,21 +99,21 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
     compiled); the Box fields are views of that buffer, so each call returns new arrays that
     share nothing with an earlier observation.
     """
-    sc, s = world.scenario, blue.state
-    e: cython.double = s.east
-    n: cython.double = s.north
-    hdg: cython.double = s.heading
+    sc = world.scenario
+    e: cython.double = blue.east
+    n: cython.double = blue.north
+    hdg: cython.double = blue.heading
     max_range: cython.double = MAX_RANGE
     pi: cython.double = PI
     two_pi: cython.double = TWO_PI
     # own: the clamps mirror min(max(x, lo), hi), NaN and signed zeros included
     east: cython.double = -max_range if -max_range > e else e
     north: cython.double = -max_range if -max_range > n else n
-    alt: cython.double = s.altitude
+    alt: cython.double = blue.altitude
     alt = 0.0 if 0.0 > alt else alt
-    speed: cython.double = s.speed
+    speed: cython.double = blue.speed
     speed = 0.0 if 0.0 > speed else speed
-    fuel_kg: cython.double = s.fuel_kg
+    fuel_kg: cython.double = blue.fuel_kg
     full_kg: cython.double = sc.agent.fuel_kg
     fuel: cython.double = fuel_kg / full_kg
     fuel = 0.0 if 0.0 > fuel else fuel
@@ -141,8 +141,7 @@ def observe(world, blue, max_threats: int, warning_range: float) -> dict[str, np
         wp = wps[blue.waypoint]
         _bearing_range(values, _WAYPOINT, wp[0], wp[1], e, n, hdg)
     if world.detected:
-        target = world.target
-        _bearing_range(values, _TARGET, target[0], target[1], e, n, hdg)
+        _bearing_range(values, _TARGET, world.target_east, world.target_north, e, n, hdg)
         values[_TARGET + 2] = 1.0
     ranges, levels, threats = blue.ranges, blue.levels, world.threats
     rows = sorted([(ranges[i], i) for i, t in enumerate(threats)
