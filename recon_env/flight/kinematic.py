@@ -227,7 +227,8 @@ class KinematicFlightModel:
         hdg: cython.double = self.heading
         v: cython.double = self.speed
         fuel: cython.double = self.fuel_kg
-        # The loop is the hot path: locals only, and each min(max(x, lo), hi) is written as the
+        # The loop is the hot path: locals only (interpreted, floor() is already an int: no
+        # cast), and each min(max(x, lo), hi) is written as the
         # two conditionals it means (same result for NaN and signed zeros), so the arithmetic
         # is the same operations in the same order as the plain formulas.
         v_cmd: cython.double = speed
@@ -301,7 +302,7 @@ class KinematicFlightModel:
             v += accel * dt
             # Bilinear in the burn table: altitude clamped to its rows, speed extrapolated.
             x = alt / alt_step
-            i = cython.cast(cython.Py_ssize_t, floor(x))
+            i = cython.cast(cython.Py_ssize_t, floor(x)) if cython.compiled else floor(x)
             if i < 0:
                 i = 0
             if i > top_row:
@@ -312,7 +313,7 @@ class KinematicFlightModel:
             if x > 1.0:
                 x = 1.0
             y = (v - speed_min) / speed_step
-            j = cython.cast(cython.Py_ssize_t, floor(y))
+            j = cython.cast(cython.Py_ssize_t, floor(y)) if cython.compiled else floor(y)
             if j < 0:
                 j = 0
             if j > cols - 2:
