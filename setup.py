@@ -30,7 +30,7 @@ COMPILED = [
     "recon_env/observation.py",
     "recon_env/env.py",
     "bt/flat.py",
-    "ge/fitnesses/runner.py",
+    "ge/fitnesses/runner_loop.py",
 ]
 # No FMA contraction (GCC's default on FMA targets would change float results) nor fast-math:
 # the compiled modules must round exactly as the interpreter does.

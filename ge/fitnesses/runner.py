@@ -16,17 +16,18 @@ It serves an env only when :func:`unavailable` finds nothing against it: this mo
 world and the tree interpreter compiled (and not stale), the kinematic flight model, no
 ``render_mode``, behaviour actions, and a tree over a vocabulary that publishes its leaves as a
 table (:func:`bt.compile_program`). Anything else takes the reference path, ``bt.play``.
-Compiled by ``setup.py`` (Cython, pure-Python mode; ``runner.pxd`` cimports the two types).
+The loop itself is the compiled :mod:`ge.fitnesses.runner_loop`, imported only once the world
+and the interpreter are known to run compiled (a compiled module that cimports a type finds a
+Python class instead when ``RECON_PURE_PYTHON=1`` or a stale build runs the source).
 """
 
 from __future__ import annotations
 
 import functools
+import importlib
 import json
 from pathlib import Path
 from typing import Any
-
-import cython
 
 import bt
 import bt.flat
@@ -35,26 +36,30 @@ from bt.flat import FlatTree
 from recon_env import _pure
 from recon_env.flight.kinematic import KinematicFlightModel
 from recon_env.vocabulary import CHANNELS
-from recon_env.world import Blue, World
+from recon_env.world import World
 
 __all__ = ["EpisodeRunner", "unavailable"]
 
 
+LOOP = "ge.fitnesses.runner_loop"
+
+
 @functools.cache
 def _core_missing() -> str | None:
-    """Why the compiled parts are not at hand (None: this module, the world and the tree
-    interpreter run compiled, each from the source beside it)."""
-    source = Path(__file__).with_name("runner.py")
-    try:
-        built = json.loads(source.parents[1].joinpath("_compiled.json").read_text())[__name__]
-    except (OSError, ValueError, KeyError):
-        built = None
-    if not cython.compiled or built != _pure.source_hash(source):
-        return f"{__name__} does not run compiled from its source"
+    """Why the compiled parts are not at hand (None: the world, the tree interpreter and the
+    loop run compiled, each from the source beside it)."""
     if not _pure.is_compiled(recon_env.world):
         return "recon_env.world does not run compiled"
     if not bt.flat.is_compiled() or bt.flat.stale_build():
         return "bt.flat does not run compiled from its source"
+    loop = importlib.import_module(LOOP)
+    source = Path(loop.__file__).with_name("runner_loop.py")
+    try:
+        built = json.loads(source.parents[1].joinpath("_compiled.json").read_text())[LOOP]
+    except (OSError, ValueError, KeyError):
+        built = None
+    if not loop.is_compiled() or built != _pure.source_hash(source):
+        return f"{LOOP} does not run compiled from its source"
     return None
 
 
@@ -94,6 +99,7 @@ class EpisodeRunner:
         spec = getattr(env, "spec", None)
         self.time_limit = (spec.max_episode_steps or 0) if spec is not None else 0
         self._last: tuple[bt.Node | None, bt.Program | None] = (None, None)
+        self._fly = importlib.import_module(LOOP).fly
 
     def program(self, tree: bt.Node) -> bt.Program:
         """The tree's flat program (the last tree's is kept: an evaluation flies one tree on
@@ -110,9 +116,9 @@ class EpisodeRunner:
             raise ValueError("EpisodeRunner.play: a trace of this tree with record=False")
         flat = FlatTree(self.program(tree))  # fresh, as bt.play's BTPolicy is
         self.env.reset(seed=seed)
-        world: World = self.env.unwrapped.world
-        steps, total, truncated = _fly(world, flat, self.defaults[0], self.defaults[1],
-                                       self.defaults[2], self.time_limit, max_steps)
+        world = self.env.unwrapped.world
+        m, s, c = self.defaults
+        steps, total, truncated = self._fly(world, flat, m, s, c, self.time_limit, max_steps)
         if trace is not None:
             trace.counts = [a + int(b) for a, b in zip(trace.counts, flat.counts, strict=True)]
         terminated = world.outcome is not None and world.outcome != "timeout"
@@ -121,34 +127,3 @@ class EpisodeRunner:
         if world.outcome is not None:
             info["mission"] = world.summary()
         return bt.Episode(seed, total, steps, terminated, truncated, info)
-
-
-def _fly(world: World, flat: FlatTree, default_m: cython.int, default_s: cython.int,
-         default_c: cython.int, time_limit: cython.Py_ssize_t,
-         max_steps: cython.Py_ssize_t) -> tuple[int, float, bool]:
-    """Tick and step until the world ends or a step limit truncates: (steps, return,
-    truncated by a limit). ``time_limit`` is the TimeLimit wrapper's (truncates even a
-    terminating step); ``max_steps`` is ``bt.play``'s (truncates only a running one)."""
-    blue: Blue = world.blues[0]
-    flags: cython.schar[::1] = blue.flags
-    out: cython.longlong[::1] = flat.out
-    steps: cython.Py_ssize_t = 0
-    total: cython.double = 0.0
-    truncated: cython.bint = False
-    m: cython.int
-    s: cython.int
-    c: cython.int
-    while True:
-        flat.tick_c(flags)
-        m = default_m if out[0] < 0 else out[0]
-        s = default_s if out[1] < 0 else out[1]
-        c = default_c if out[2] < 0 else out[2]
-        total += world.step_behaviour(m, s, c)
-        steps += 1
-        ended: cython.bint = world.outcome is not None
-        if time_limit and steps >= time_limit:
-            truncated = True
-        if max_steps and steps >= max_steps and not (ended and world.outcome != "timeout"):
-            truncated = True
-        if ended or truncated:
-            return steps, total, truncated

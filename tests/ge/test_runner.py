@@ -6,6 +6,10 @@ step limits and node tick counts: the runner's bt.Episode equals bt.play's field
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -117,3 +121,18 @@ def test_the_rollout_fitness_and_its_description_are_the_same_on_both_loops():
         described.append(fitness.describe(phenotype, (0, 1)))
     assert fits[0] == fits[1] and fits[0].extra["episodes"]
     assert described[0] == described[1] and "trimmed" in described[0]
+
+
+def test_without_the_compiled_world_the_fitness_flies_the_gym_loop():
+    code = ("import gymnasium as gym, recon_env\n"
+            "from ge.fitnesses import runner\n"
+            "from ge.fitnesses.recon import RolloutFitness\n"
+            "print(runner.unavailable(gym.make('Recon-v0')))\n"
+            "f = RolloutFitness(scenarios=('scenario1',))\n"
+            "print(f.runner('scenario1'), f('goto_search_area', (0,)).value)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**os.environ, "RECON_PURE_PYTHON": "1"},
+                          check=True, timeout=300)
+    reason, fitness = done.stdout.splitlines()
+    assert "recon_env.world does not run compiled" in reason
+    assert fitness.startswith("None ")
