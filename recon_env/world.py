@@ -38,6 +38,7 @@ import numpy as np
 from cython.cimports.libc.math import atan2, exp, fabs, isfinite, sqrt
 
 from recon_env.flight import AircraftState, FlightModel, Setpoint, StartState, make_flight_model
+from recon_env.flight.base import hold_state, state_of
 from recon_env.flight.kinematic import KinematicFlightModel
 from recon_env.geometry import TWO_PI
 from recon_env.scenario import Agent, Scenario
@@ -119,7 +120,7 @@ class Blue:
 
     def reset(self, scenario: Scenario) -> None:
         sp = self.spec
-        self._set_state(self.flight.reset(StartState(
+        hold_state(self, self.flight.reset(StartState(
             sp.east, sp.north, sp.altitude, sp.heading, sp.speed, sp.fuel_kg,
             scenario.origin_lat_deg, scenario.origin_lon_deg)))
         self.waypoint = 0
@@ -155,24 +156,17 @@ class Blue:
          exposure, self.distance_flown, self.outcome, self.killed_by, self.returned,
          self.aborted, self.fuel_low, self.left_home, self.bonus, self.threat_level,
          self.hold_alt, self.holding, flags, levels, ranges, near, engaged) = state
-        self._set_state(s)
+        hold_state(self, s)
         self.exposure = exposure
         self.flags[:] = flags  # in place: the typed views keep pointing at these arrays
         for i in range(self.n_threats):
             self.levels[i], self.ranges[i], self.near[i], self.engaged_s[i] = \
                 levels[i], ranges[i], near[i], engaged[i]
 
-    def _set_state(self, s: AircraftState) -> None:
-        self.east, self.north, self.altitude = s.east, s.north, s.altitude
-        self.heading, self.speed, self.fuel_kg = s.heading, s.speed, s.fuel_kg
-        self.bank, self.pitch, self.climb_rate = s.bank, s.pitch, s.climb_rate
-
     @property
     def state(self) -> AircraftState:
         """The aircraft's state after the last decision step, as a new AircraftState."""
-        return AircraftState(self.east, self.north, self.altitude, self.heading, self.speed,
-                             self.fuel_kg, bank=self.bank, pitch=self.pitch,
-                             climb_rate=self.climb_rate)
+        return state_of(self)
 
     @property
     def exposure_s(self) -> list[float]:
@@ -368,7 +362,7 @@ class World:
                     kin.climb_rate
                 b.pitch = kin.pitch
             else:
-                b._set_state(b.flight.advance(Setpoint(heading, alt, speed), dt))
+                hold_state(b, b.flight.advance(Setpoint(heading, alt, speed), dt))
             de, dn = b.east - e0, b.north - n0
             b.distance_flown += sqrt(de * de + dn * dn)
             b.sensor_narrow = b.sensor == 1

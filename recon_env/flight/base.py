@@ -40,6 +40,23 @@ class AircraftState:
     climb_rate: float = 0.0
 
 
+# AircraftState's fields, in order: the names under which the world and the kinematic model
+# keep the state as C fields (state_of and hold_state copy them).
+STATE_FIELDS = ("east", "north", "altitude", "heading", "speed", "fuel_kg", "bank", "pitch",
+                "climb_rate")
+
+
+def state_of(holder: object) -> AircraftState:
+    """A new AircraftState of the state fields an object keeps (:data:`STATE_FIELDS`)."""
+    return AircraftState(*[getattr(holder, name) for name in STATE_FIELDS])
+
+
+def hold_state(holder: object, state: AircraftState) -> None:
+    """Copy an AircraftState into the state fields an object keeps."""
+    for name in STATE_FIELDS:
+        setattr(holder, name, getattr(state, name))
+
+
 @cython.dataclasses.dataclass(frozen=True)
 @cython.cclass
 class Setpoint:

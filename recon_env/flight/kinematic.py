@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import cython
 from cython.cimports.libc.math import atan, cos, floor, sin, sqrt
 
-from recon_env.flight.base import AircraftState, Setpoint, StartState
+from recon_env.flight.base import AircraftState, Setpoint, StartState, hold_state, state_of
 from recon_env.geometry import wrap_angle
 
 G = 9.80665
@@ -174,7 +174,7 @@ class KinematicFlightModel:
         self._speed_step = env.burn_speed_step
         self._idle = env.idle_burn_kg_s
         self._duration, self._steps = 0.0, 1
-        self._set(AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0))
+        hold_state(self, AircraftState(0.0, 0.0, 1000.0, 0.0, 200.0, 1000.0))
         self.fault = None
 
     def __reduce__(self) -> tuple:
@@ -183,24 +183,17 @@ class KinematicFlightModel:
 
     def __setstate__(self, state: tuple) -> None:
         s, self.fault = state
-        self._set(s)
-
-    def _set(self, s: AircraftState) -> None:
-        self.east, self.north, self.altitude = s.east, s.north, s.altitude
-        self.heading, self.speed, self.fuel_kg = s.heading, s.speed, s.fuel_kg
-        self.bank, self.pitch, self.climb_rate = s.bank, s.pitch, s.climb_rate
+        hold_state(self, s)
 
     @property
     def state(self) -> AircraftState:
         """The current state, as a new :class:`AircraftState`."""
-        return AircraftState(self.east, self.north, self.altitude, self.heading, self.speed,
-                             self.fuel_kg, bank=self.bank, pitch=self.pitch,
-                             climb_rate=self.climb_rate)
+        return state_of(self)
 
     def reset(self, start: StartState) -> AircraftState:
         env = self.envelope
         speed = min(max(start.speed, env.min_speed), env.max_speed)
-        self._set(AircraftState(start.east, start.north, start.altitude,
+        hold_state(self, AircraftState(start.east, start.north, start.altitude,
                                 wrap_angle(start.heading), speed, start.fuel_kg))
         self.fault = None
         return self.state
