@@ -47,7 +47,13 @@ from ge.config import RunConfig, build_section, check
 from ge.errors import ConfigError
 from ge.fitnesses.runner import EpisodeRunner, unavailable
 from ge.fitnesses.trees import EpisodeFitness, check_test_seeds
-from recon_env.seeds import VARIANT_HELDOUT
+from recon_env.generator import PREFIX as GENERATED
+from recon_env.seeds import (
+    GENERATOR_REPORT,
+    GENERATOR_TRAIN,
+    GENERATOR_VALIDATION,
+    VARIANT_HELDOUT,
+)
 from recon_env.variants import FAMILY
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
@@ -303,6 +309,15 @@ def settings(cfg: RunConfig) -> ReconSettings:
     return build_section(ReconSettings, cfg.fitness.settings, cfg.path, "fitness")
 
 
+def _check_within(cfg: RunConfig, key: str, seeds: Sequence[int], allowed: range,
+                  use: str) -> None:
+    """With a generator family, the draws of one use lie in that use's range (recon_env.seeds)."""
+    if seeds:
+        check(allowed.start <= min(seeds) and max(seeds) < allowed.stop, cfg.path, key,
+              f"such that its draws {min(seeds)}-{max(seeds)} lie in the generator's {use} "
+              f"range {allowed.start}-{allowed.stop - 1} (recon_env.seeds)", min(seeds))
+
+
 class ReconPlugin:
     """Checks the ``[fitness]`` settings and builds the rollout fitness."""
 
@@ -328,8 +343,21 @@ class ReconPlugin:
                 load_scenario(name.removesuffix(FAMILY) + "~0" if name.endswith(FAMILY) else name)
             except ScenarioError as exc:
                 raise ConfigError(f"{p}: [fitness] scenarios: {exc}") from exc
-        if any(name.endswith(FAMILY) for name in s.scenarios):
-            last = e.last_seed(cfg.run.generations)
+        families = [name for name in s.scenarios if name.endswith(FAMILY)]
+        generated = [name for name in families if name.startswith(GENERATED)]
+        check(not generated or len(generated) == len(families), p, "[fitness] scenarios",
+              "variant families (NAME~*) or generator families (gen:PRESET~*), not both",
+              families)
+        last = e.last_seed(cfg.run.generations)
+        if generated:  # the draw number is the seed: each use keeps to its range of draws
+            _check_within(cfg, "[evaluation] seed", range(e.seed, last + 1), GENERATOR_TRAIN,
+                          "training")
+            _check_within(cfg, "[evaluation] validation_seed", e.validation_seeds(),
+                          GENERATOR_VALIDATION, "validation")
+            _check_within(cfg, "[fitness] test_seed",
+                          range(s.test_seed, s.test_seed + s.test_episodes), GENERATOR_REPORT,
+                          "report")
+        elif families:
             top = e.validation_seed + e.validation_episodes - 1 if e.validation_episodes else last
             heldout = VARIANT_HELDOUT.start
             check(top < heldout, p, "[evaluation] seeds",

@@ -53,6 +53,20 @@ kind = "santafe"
     assert cfg.with_overrides(seed=9, out=None).run.seed == 9
 
 
+def test_a_generator_family_trains_validates_and_reports_on_its_own_draws():
+    from recon_env.seeds import GENERATOR_REPORT, GENERATOR_VALIDATION
+
+    cfg = parse_config({
+        "grammar": {"file": "recon"},
+        "run": {"generations": 5},
+        "evaluation": {"episodes": 4, "rotate_seeds": True,
+                       "validation_episodes": 20, "validation_seed": GENERATOR_VALIDATION.start},
+        "fitness": {"kind": "rollout", "scenarios": ["gen:default~*", "gen:hard~*"],
+                    "test_seed": GENERATOR_REPORT.start, "test_episodes": 10},
+    }, "c.toml")
+    assert cfg.evaluation.last_seed(5) == 23
+
+
 @pytest.mark.parametrize(
     ("data", "needle"),
     [
@@ -73,6 +87,16 @@ kind = "santafe"
         ({"fitness": {"kind": "rollout", "flight_model": "glider"}, "evaluation": {
             "episodes": 1}}, "[fitness] flight_model must be one of"),
         ({"fitness": {"kind": "rollout"}}, "[evaluation] episodes must be >= 1 for a rollout"),
+        ({"fitness": {"kind": "rollout", "scenarios": ["gen:default~*"]}, "evaluation": {
+            "episodes": 2, "validation_episodes": 5}},
+         "[evaluation] validation_seed must be such that its draws 900-904 lie in the "
+         "generator's validation range 1000000-1999999"),
+        ({"fitness": {"kind": "rollout", "scenarios": ["gen:hard~*"], "test_episodes": 3},
+          "evaluation": {"episodes": 2, "validation_episodes": 5, "validation_seed": 1000000}},
+         "[fitness] test_seed must be such that its draws 5000-5002 lie in the generator's "
+         "report range"),
+        ({"fitness": {"kind": "rollout", "scenarios": ["gen:hard~*", "scenario1~*"]},
+          "evaluation": {"episodes": 1}}, "[fitness] scenarios must be variant families"),
         ({"fitness": {"kind": "rollout", "episode_loop": "fast"}, "evaluation": {
             "episodes": 1}}, "[fitness] episode_loop must be one of ['auto', 'gym']"),
         ({"fitness": {"kind": "santafe", "steps": -5}}, "[fitness] steps must be >= 1"),
