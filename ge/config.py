@@ -90,6 +90,12 @@ class EvaluationSection:
     ``seed + g * episodes + k`` (``rotate_seeds``); every individual of a generation gets the
     same seeds. With rotation, the elites are re-evaluated on the new seeds.
 
+    Racing (``top_episodes > 0``): after a generation is evaluated on its ``episodes`` seeds,
+    the best ``top_fraction`` of it (distinct phenotypes) is flown on ``top_episodes`` seeds (the
+    same first seeds, then more), and that fitness replaces theirs: many episodes where
+    selection decides, few for the rest. With rotation a generation's block of seeds is
+    ``max(episodes, top_episodes)`` long.
+
     Validation (``validation_episodes > 0``): at the end of the run the best phenotype of every
     generation and the ``validation_top`` best of the last population are evaluated on seeds
     ``validation_seed + k``; the best of them on those seeds is the run's result (a rotating,
@@ -104,6 +110,8 @@ class EvaluationSection:
     cache: bool = True
     retries: int = 2  # re-runs of a task whose worker died, before it is scored worst
     episode_time_limit: float = 0.0  # s of wall time per episode, then scored worst; 0: none
+    top_fraction: float = 0.25  # racing: the share of a generation flown on top_episodes
+    top_episodes: int = 0  # 0: no racing round
     refine_top: int = 0  # multi-fidelity: re-evaluate the best k per generation (with the
     # fitness's refined version; a plugin that has none refuses refine_top > 0)
     validation_episodes: int = 0
@@ -113,7 +121,7 @@ class EvaluationSection:
 
     def last_seed(self, generations: int) -> int:
         """The highest seed a run of ``generations`` generations trains on."""
-        return max(self.seeds(generations if self.rotate_seeds else 0), default=self.seed)
+        return max(self.top_seeds(generations if self.rotate_seeds else 0), default=self.seed)
 
     def validation_seeds(self) -> tuple[int, ...]:
         """The seeds of the final validation (empty: none)."""
@@ -121,8 +129,16 @@ class EvaluationSection:
 
     def seeds(self, generation: int) -> tuple[int, ...]:
         """The evaluation seeds of ``generation``."""
-        base = self.seed + (generation * self.episodes if self.rotate_seeds else 0)
-        return tuple(range(base, base + self.episodes))
+        return self._block(generation)[: self.episodes]
+
+    def top_seeds(self, generation: int) -> tuple[int, ...]:
+        """The seeds the racing round of ``generation`` flies (all of its block)."""
+        return self._block(generation)
+
+    def _block(self, generation: int) -> tuple[int, ...]:
+        size = max(self.episodes, self.top_episodes)
+        base = self.seed + (generation * size if self.rotate_seeds else 0)
+        return tuple(range(base, base + size))
 
 
 @dataclass(frozen=True)
@@ -259,6 +275,12 @@ def validate(cfg: RunConfig) -> RunConfig:
     check(e.retries >= 0, p, "[evaluation] retries", ">= 0", e.retries)
     check(e.episode_time_limit >= 0, p, "[evaluation] episode_time_limit", ">= 0 s",
            e.episode_time_limit)
+    check(e.top_episodes == 0 or e.top_episodes > e.episodes, p, "[evaluation] top_episodes",
+          f"0 or more than episodes ({e.episodes})", e.top_episodes)
+    check(0.0 < e.top_fraction <= 1.0, p, "[evaluation] top_fraction", "in (0, 1]",
+          e.top_fraction)
+    check(e.top_episodes == 0 or s.replacement == "generational", p,
+          "[evaluation] top_episodes", "0 with steady-state replacement", e.top_episodes)
     check(0 <= e.refine_top <= r.population, p, "[evaluation] refine_top",
            f"in [0, population={r.population}]", e.refine_top)
     check(e.refine_top == 0 or s.replacement == "generational", p, "[evaluation] refine_top",

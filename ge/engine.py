@@ -112,6 +112,32 @@ class Evolution:
             ind.fitness = fit if fit is not None else Fitness.worst("invalid genome")
         return stats
 
+    def _best_distinct(self, inds: list[Individual], k: int) -> list[str]:
+        """The phenotypes of the ``k`` best valid, scored individuals, without repeats."""
+        top: dict[str, None] = {}
+        for i in rank_order([i.fitness for i in inds], self.config.selection.tie_break):
+            if len(top) == k:
+                break
+            if inds[i].valid and not inds[i].fitness.failed:
+                top[inds[i].phenotype] = None
+        return list(top)
+
+    def _race(self, inds: list[Individual], generation: int) -> EvalStats:
+        """The racing round: the best ``top_fraction`` (distinct phenotypes, by their fitness
+        on the generation's seeds) flown on ``top_episodes`` seeds; that fitness replaces
+        theirs."""
+        e = self.config.evaluation
+        if not e.top_episodes:
+            return EvalStats()
+        assert self.state is not None
+        top = self._best_distinct(inds, math.ceil(e.top_fraction * len(inds)))
+        fits, stats = self.evaluator.evaluate(top, e.top_seeds(generation), self.state.cache)
+        raced = {p: f for p, f in zip(top, fits, strict=True) if f is not None}
+        for ind in inds:
+            if ind.phenotype in raced:
+                ind.fitness = raced[ind.phenotype]
+        return stats
+
     def _refine(self, inds: list[Individual], generation: int) -> None:
         """Multi-fidelity: re-evaluate the ``refine_top`` best distinct phenotypes with the
         refiner (e.g. JSBSim after a kinematic screen); every fitness notes its fidelity."""
@@ -119,14 +145,10 @@ class Evolution:
         if self.refiner is None or k == 0:
             return
         assert self.state is not None
-        top: dict[str, None] = {}
-        for i in rank_order([i.fitness for i in inds], self.config.selection.tie_break):
-            if len(top) == k:
-                break
-            if inds[i].valid and not inds[i].fitness.failed:
-                top[inds[i].phenotype] = None
-        seeds = self.config.evaluation.seeds(generation)
-        fits, self._refined = self.refiner.evaluate(list(top), seeds, self.state.refined)
+        top = self._best_distinct(inds, k)
+        seeds = self.config.evaluation.top_seeds(generation) if \
+            self.config.evaluation.top_episodes else self.config.evaluation.seeds(generation)
+        fits, self._refined = self.refiner.evaluate(top, seeds, self.state.refined)
         better = dict(zip(top, fits, strict=True))
         screen, refine = self.fidelities
         for ind in inds:
@@ -181,6 +203,7 @@ class Evolution:
         genomes = self.initialiser.population(self.config.run.population, rng)
         self.state = RunState(0, [self.individual(g) for g in genomes], rng)
         stats = self._evaluate(self.state.population, 0)
+        stats += self._race(self.state.population, 0)
         self._refine(self.state.population, 0)
         self._record(stats, t0)
         return self.state
@@ -211,6 +234,7 @@ class Evolution:
         state.population = [Individual(e.genome, e.phenotype, e.used_codons) for e in elites]
         state.population += kids[:n_kids]
         stats = self._evaluate(state.population, state.generation)
+        stats += self._race(state.population, state.generation)
         self._refine(state.population, state.generation)
         return stats
 

@@ -115,6 +115,10 @@ def test_a_generator_family_trains_validates_and_reports_on_its_own_draws():
           "evaluation": {
             "episodes": 2, "validation_episodes": 200}}, "the highest seed used is, got 1099"),
         ({"evaluation": {"validation_top": 0}}, "[evaluation] validation_top must be >= 1"),
+        ({"evaluation": {"episodes": 8, "top_episodes": 8}},
+         "[evaluation] top_episodes must be 0 or more than episodes (8)"),
+        ({"evaluation": {"episodes": 2, "top_episodes": 30, "top_fraction": 0.0}},
+         "[evaluation] top_fraction must be in (0, 1]"),
         ({"run": {"seed": -1}}, "c.toml: [run] seed must be >= 0, got -1"),
         ({"fitness": {"kind": "rollout", "test_seed": 902, "test_episodes": 5}, "evaluation": {
             "episodes": 1, "validation_episodes": 5}},

@@ -263,3 +263,33 @@ def test_lexicase_runs_are_reproducible_and_improve(replacement):
 def test_lexicase_on_a_fitness_without_cases_fails_loudly():
     with pytest.raises(ValueError, match="per-case scores"):
         Evolution(config(selection={"method": "lexicase"}), SantaFeFitness()).run()
+
+
+class SeedCounter:
+    """Santa Fe fitness that notes how many seeds it was flown on (the ant ignores them)."""
+
+    def __init__(self):
+        self.ant = SantaFeFitness()
+        self.calls = []
+
+    def __call__(self, phenotype, seeds):
+        self.calls.append(seeds)
+        fit = self.ant(phenotype, seeds)
+        return Fitness(fit.value, {**fit.extra, "n_seeds": len(seeds)})
+
+
+def test_racing_flies_the_best_quarter_on_more_seeds_and_rotates_whole_blocks():
+    fit = SeedCounter()
+    cfg = config(evaluation={"episodes": 3, "top_episodes": 8, "top_fraction": 0.25,
+                             "rotate_seeds": True, "cache": False})
+    state = Evolution(cfg, fit).run()
+    seen = {tuple(s) for s in fit.calls}
+    blocks = [tuple(range(8 * g, 8 * g + 8)) for g in range(cfg.run.generations + 1)]
+    assert seen == set(blocks) | {b[:3] for b in blocks}  # the round shares its first seeds
+    counts = [i.fitness.extra["n_seeds"] for i in state.population]
+    distinct_raced = {i.phenotype for i in state.population if i.fitness.extra["n_seeds"] == 8}
+    assert counts.count(8) >= len(distinct_raced) >= 1
+    assert len(distinct_raced) <= 10  # ceil(0.25 * 40) distinct phenotypes
+    best = max(state.population, key=lambda i: i.fitness.value)
+    assert best.fitness.extra["n_seeds"] == 8  # selection's winners carry the long budget
+    assert cfg.evaluation.last_seed(cfg.run.generations) == 8 * cfg.run.generations + 7
