@@ -46,7 +46,7 @@ import bt
 from ge.config import RunConfig, build_section, check
 from ge.errors import ConfigError
 from ge.fitnesses.runner import EpisodeRunner, unavailable
-from ge.fitnesses.trees import EpisodeFitness, check_test_seeds
+from ge.fitnesses.trees import OBJECTIVES, EpisodeFitness, check_test_seeds
 from recon_env.generator import PREFIX as GENERATED
 from recon_env.seeds import (
     GENERATOR_REPORT,
@@ -74,6 +74,7 @@ class RolloutFitness(EpisodeFitness):
         refine_flight_model: str = "jsbsim",
         validation_flight_model: str = "",
         episode_loop: str = "auto",
+        objective: str = "mean",
     ) -> None:
         if not scenarios:
             raise ValueError("RolloutFitness needs at least one scenario")
@@ -86,6 +87,7 @@ class RolloutFitness(EpisodeFitness):
         self.refine_flight_model = refine_flight_model
         self.validation_flight_model = validation_flight_model
         self.episode_loop = episode_loop
+        self.objective = objective
         self._envs: dict[str, gymnasium.Env] = {}
         self._runners: dict[str, tuple[gymnasium.Env, EpisodeRunner | None]] = {}
 
@@ -99,8 +101,9 @@ class RolloutFitness(EpisodeFitness):
         else:
             fitness = cls(s.env_id, s.scenarios, s.flight_model, s.max_steps, s.env_kwargs,
                           s.trim, s.refine_flight_model, s.validation_flight_model,
-                          s.episode_loop)
+                          s.episode_loop, s.objective)
         fitness.test_seeds = tuple(range(s.test_seed, s.test_seed + s.test_episodes))
+        fitness.objective = s.objective
         return fitness
 
     def on_flight_model(self, flight_model: str) -> RolloutFitness:
@@ -201,6 +204,7 @@ class RolloutFitness(EpisodeFitness):
         mission = played.info.get("mission", {})
         return {
             "scenario": scenario,
+            "kind": self.env(scenario).unwrapped.scenario.kind,
             "seed": seed,
             "score": float(mission.get("score", played.total_return)),
             "outcome": mission.get("outcome",
@@ -295,6 +299,7 @@ class ReconSettings:
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
     trim: bool = True  # the final tree: drop nodes while it scores no worse (describe)
     episode_loop: str = "auto"  # "gym": never the compiled runner (the reference path)
+    objective: str = "mean"  # ge.fitnesses.trees.OBJECTIVES: mean, kind_mean, cvar25
     test_seed: int = 5000  # the final tree is played on these unseen seeds, reported last
     test_episodes: int = 0  # 0: none
 
@@ -334,6 +339,8 @@ class ReconPlugin:
         check_test_seeds(cfg, s.test_seed, s.test_episodes)
         check(s.episode_loop in EPISODE_LOOPS, p, "[fitness] episode_loop",
               f"one of {list(EPISODE_LOOPS)}", s.episode_loop)
+        check(s.objective in OBJECTIVES, p, "[fitness] objective", f"one of {list(OBJECTIVES)}",
+              s.objective)
         for key in ("flight_model", "refine_flight_model", "validation_flight_model"):
             value = getattr(s, key)
             check(value in FLIGHT_MODELS or (key == "validation_flight_model" and not value),

@@ -25,6 +25,11 @@ from ge.evaluation import Executor
 from ge.fitness import Fitness
 
 CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
+# What a fitness value is, over an evaluation's episodes: the mean score; the mean over
+# mission kinds (a record's "kind") of each kind's mean score, so that no kind of mission
+# weighs more for being drawn more often; or the mean of the worst quarter of the scores
+# (CVaR at 25 %), so that a tree is judged by the missions it does worst.
+OBJECTIVES = ("mean", "kind_mean", "cvar25")
 
 Score = Callable[[str, tuple[int, ...]], Fitness]
 
@@ -33,6 +38,7 @@ class EpisodeFitness:
     """Mean episode score of a BT phenotype over the cases of the evaluation seeds."""
 
     trim: bool = True
+    objective: str = "mean"  # one of OBJECTIVES
     test_seeds: tuple[int, ...] = ()  # unseen seeds the described tree is played on, last
     verdict_name = "success on unseen seeds"  # the key describe() ends with
 
@@ -63,7 +69,8 @@ class EpisodeFitness:
     def __call__(self, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
         """Fitness of one phenotype on every case; raises on a bad tree."""
         tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
-        return episodes_fitness(tree, [self.episode(tree, c, s) for c, s in self.cases(seeds)])
+        return episodes_fitness(tree, [self.episode(tree, c, s) for c, s in self.cases(seeds)],
+                                self.objective)
 
     def spread(self, executor: Executor, phenotype: str, seeds: tuple[int, ...]) -> Fitness:
         """``self(phenotype, seeds)``, its episodes played by ``executor`` (holding this
@@ -77,7 +84,8 @@ class EpisodeFitness:
                 raise RuntimeError(f"{phenotype}: {part.extra.get('error')}")
         played = {self.case_of(e): e for p in parts for e in p.extra["episodes"]}
         tree = bt.parse(phenotype, self.vocabulary, source="<phenotype>")
-        return episodes_fitness(tree, [played[case] for case in self.cases(seeds)])
+        return episodes_fitness(tree, [played[case] for case in self.cases(seeds)],
+                                self.objective)
 
     def describe(self, phenotype: str, seeds: tuple[int, ...],
                  executor: Executor | None = None) -> dict[str, Any]:
@@ -139,9 +147,27 @@ class EpisodeFitness:
                 return tree, best, len(seen) - 1
 
 
-def episodes_fitness(tree: bt.Node, episodes: list[dict[str, Any]]) -> Fitness:
-    """Mean episode score, with success rate, complexity, depth and the episode records."""
-    return Fitness(statistics.fmean(e["score"] for e in episodes), {
+def objective_value(episodes: list[dict[str, Any]], objective: str = "mean") -> float:
+    """The fitness value of an evaluation's episode records under ``objective``."""
+    scores = [e["score"] for e in episodes]
+    if objective == "mean":
+        return statistics.fmean(scores)
+    if objective == "kind_mean":
+        by_kind: dict[str, list[float]] = {}
+        for e in episodes:
+            by_kind.setdefault(e.get("kind", ""), []).append(e["score"])
+        return statistics.fmean(statistics.fmean(v) for v in by_kind.values())
+    if objective == "cvar25":
+        return statistics.fmean(sorted(scores)[: max(1, len(scores) // 4)])
+    raise ValueError(f"objective: expected one of {OBJECTIVES}, got {objective!r}")
+
+
+def episodes_fitness(tree: bt.Node, episodes: list[dict[str, Any]],
+                     objective: str = "mean") -> Fitness:
+    """The ``objective`` over the episodes (default their mean score), with the mean score,
+    success rate, complexity, depth and the episode records."""
+    return Fitness(objective_value(episodes, objective), {
+        "mean_score": statistics.fmean(e["score"] for e in episodes),
         "success_rate": statistics.fmean(e["outcome"] == "success" for e in episodes),
         "complexity": bt.complexity(tree),
         "depth": bt.depth(tree),
