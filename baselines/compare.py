@@ -7,7 +7,9 @@ Trees are shipped baseline names, tree files (bt text form) or ge run folders (t
 ``summary.json``: the trimmed, else pruned, best tree); ``ppo:FOLDER`` (or a path to its
 ``model.zip``) is a policy trained by :mod:`baselines.ppo` (needs stable-baselines3), flown on the
 same episodes, with "-" for nodes and depth. Scenarios are built-in names, TOML
-paths, ``NAME~K`` variants or ``gen:PRESET~K`` generator draws; ``--suite [VERSION]`` adds the
+paths, ``NAME~K`` variants or ``gen:PRESET~K`` generator draws; ``--generated PRESET:FIRST:COUNT``
+adds COUNT generator draws from FIRST, draw k flown on episode seed k (as GE's generator
+families pair them), in one pooled row; ``--suite [VERSION]`` adds the
 out-of-family suite (:mod:`recon_env.suite`: a row per file and one pooling them; for reports
 only, never for choosing a tree or a setting); ``--heldout N`` adds N held-out variants of each
 (:mod:`recon_env.variants`), each played on ``--heldout-seeds M`` seeds (default: ``--seeds``).
@@ -383,6 +385,25 @@ def scenario_list(names: Sequence[str], heldout: int,
     return out
 
 
+def generated_draws(spec: str) -> list[Case]:
+    """``PRESET:FIRST:COUNT``: draws FIRST.. of a generator preset, draw k flown on episode seed
+    k (as GE's generator families pair them), under one label ``gen:PRESET FIRST-LAST`` (one
+    row pools them)."""
+    preset, first, count = _draw_spec(spec)
+    label = f"gen:{preset} {first}-{first + count - 1}"
+    return [(label, recon_env.load_scenario(f"gen:{preset}~{k}"), [k])
+            for k in range(first, first + count)]
+
+
+def _draw_spec(spec: str) -> tuple[str, int, int]:
+    preset, _, rest = spec.partition(":")
+    first, _, count = rest.partition(":")
+    if not (preset and first.isdigit() and count.isdigit() and int(count) > 0):
+        raise argparse.ArgumentTypeError(f"expected PRESET:FIRST:COUNT (e.g. default:2000000:100), "
+                                         f"got {spec!r}")
+    return preset, int(first), int(count)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m baselines.compare",
                                  description="Compare behaviour trees on recon scenarios.")
@@ -394,6 +415,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--suite", nargs="?", const=SUITE_CURRENT, metavar="VERSION",
                     help=f"fly the out-of-family suite (default version {SUITE_CURRENT}), a row "
                          "per file and one pooling them; for reports only, never for choosing")
+    ap.add_argument("--generated", nargs="+", default=[], metavar="PRESET:FIRST:COUNT",
+                    type=lambda spec: (_draw_spec(spec), spec)[1],
+                    help="generator draws FIRST.. of PRESET, draw k on seed k, pooled in one row "
+                         "(in distribution; pick draws from recon_env.seeds's ranges)")
     ap.add_argument("--seeds", type=at_least(1), default=30,
                     help="episodes per cell: seeds 0..N-1")
     ap.add_argument("--first-seed", type=at_least(0), default=0)
@@ -442,9 +467,11 @@ def _compare(args: argparse.Namespace) -> int:
     heldout_seeds = (None if args.heldout_seeds is None else
                      list(range(args.first_seed, args.first_seed + args.heldout_seeds)))
     names = args.scenarios if args.scenarios is not None else (
-        [] if args.suite else recon_env.list_scenarios())
+        [] if args.suite or args.generated else recon_env.list_scenarios())
     cases = scenario_list(names, args.heldout, heldout_seeds)
     pools: dict[str, str] = {}
+    for spec in args.generated:
+        cases += generated_draws(spec)
     if args.suite:
         suite = load_suite(args.suite)
         cases += [(sc.name, sc, None) for sc in suite]

@@ -193,6 +193,25 @@ def test_the_gym_loop_and_the_compiled_runner_write_the_same_episodes(tmp_path):
     assert fast == gym and fast.count("\n") == 1 + 2 * 15 * 3
 
 
+def test_generated_draws_fly_draw_k_on_seed_k_in_one_pooled_row(tmp_path):
+    import csv
+
+    assert main(["--trees", "baseline", "--generated", "hard:1000000:6", "--workers", "1",
+                 "--quiet", "--out", str(tmp_path)]) == 0
+    rows = list(csv.DictReader((tmp_path / "compare.csv").open()))
+    assert [(r["scenario"], r["episodes"]) for r in rows] == [("gen:hard 1000000-1000005", "6")]
+    episodes = list(csv.DictReader((tmp_path / "episodes.csv").open()))
+    assert [(e["scenario"], e["seed"]) for e in episodes] == [
+        (f"gen:hard~{k}", str(k)) for k in range(1000000, 1000006)]
+
+
+@pytest.mark.parametrize("spec", ["hard", "hard:10", "hard:x:5", "hard:10:0"])
+def test_a_bad_draw_spec_is_a_usage_error(spec):
+    with pytest.raises(SystemExit) as info:
+        main(["--generated", spec])
+    assert info.value.code == 2
+
+
 def test_pivot_has_a_column_per_tree_and_a_row_per_scenario_and_model():
     from baselines.compare import to_pivot
 
