@@ -21,8 +21,9 @@ extension types whose state is C fields declared in ``world.pxd`` (the scenario'
 once at construction, aircraft state as C doubles, per-threat views acquired once), guidance and
 mission logic are C methods, and :meth:`World.step_behaviour` is a C-callable step, so the
 compiled episode runner drives this same code without building a Python object per step.
-The kinematic step must run some 50 times faster than the JSBSim one (1-1.5 us per decision
-step here, measured with ``benchmarks/rollout_speed.py``). The ``.py`` file runs unchanged
+The kinematic step must run some 50 times faster than the JSBSim one (here about 1 us per
+decision step; a whole runner step, tree tick included, 0.7-1.1 us in
+``benchmarks/rollout_speed.py``). The ``.py`` file runs unchanged
 without the build, with the same results bit for bit (distances are ``sqrt(x * x + y * y)``,
 correctly rounded on both paths; other math is the libm that Python calls too).
 """
@@ -87,6 +88,7 @@ _AVOID_THREAT_ZONE = cython.declare(cython.int, MANOEUVRE_INDEX["avoid_threat_zo
 _RETURN_TO_BASE = cython.declare(cython.int, MANOEUVRE_INDEX["return_to_base"])
 _CLIMB = cython.declare(cython.int, MANOEUVRE_INDEX["climb"])
 _DESCEND = cython.declare(cython.int, MANOEUVRE_INDEX["descend"])
+_N_MANOEUVRES = cython.declare(cython.int, len(MANOEUVRE_INDEX))
 
 
 def _world(scenario: Scenario, flight_model: str | FlightModel, decision_hz: float,
@@ -297,8 +299,8 @@ class World:
             b.stepping = b.outcome is None
             if b.stepping:
                 manoeuvre, sensor, comms, setpoint = command
-                if not 0 <= manoeuvre < len(MANOEUVRE_INDEX):
-                    raise ValueError(f"manoeuvre must be 0-{len(MANOEUVRE_INDEX) - 1}, "
+                if not 0 <= manoeuvre < _N_MANOEUVRES:
+                    raise ValueError(f"manoeuvre must be 0-{_N_MANOEUVRES - 1}, "
                                      f"got {manoeuvre!r}")
                 b.manoeuvre, b.sensor, b.comms = manoeuvre, sensor == 1, comms == 1
                 b.has_setpoint = setpoint is not None
@@ -314,7 +316,7 @@ class World:
         without building a tuple (the compiled episode runner's step): the same code path."""
         if self.outcome is not None:
             raise RuntimeError("step() after the episode ended; call reset()")
-        if len(self.blues) != 1 or not 0 <= manoeuvre < len(MANOEUVRE_INDEX):
+        if len(self.blues) != 1 or not 0 <= manoeuvre < _N_MANOEUVRES:
             raise ValueError("step_behaviour: one aircraft and a manoeuvre of MANOEUVRES")
         b: Blue = self.blues[0]
         b.stepping, b.has_setpoint = True, False
