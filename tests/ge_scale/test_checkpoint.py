@@ -17,11 +17,13 @@ from ge.config import parse_config
 from ge.run import run_evolution
 
 ROOT = Path(__file__).resolve().parents[2]
+# Each generation must take long enough to be interrupted at a checkpoint while the run goes
+# on: with the compiled runner one episode is about a millisecond, so 10 trees x 20 episodes.
 RECON = """
 [run]
 seed = 3
 population = 10
-generations = 5
+generations = 8
 workers = 2
 [grammar]
 file = "recon"
@@ -36,7 +38,7 @@ mutation_prob = 0.05
 [selection]
 elitism = 2
 [evaluation]
-episodes = 1
+episodes = 20
 seed = 100
 [fitness]
 kind = "rollout"
@@ -95,7 +97,7 @@ def test_kill_9_and_ctrl_c_then_resume_equal_an_uninterrupted_run(tmp_path):
     run = evolve("--resume", str(broken))
     assert signal_after(run, broken, 3, signal.SIGINT) == 130
     assert b"--resume" in run.stderr.read()
-    assert latest_checkpoint(broken).state.generation < 5
+    assert latest_checkpoint(broken).state.generation < 8
     assert evolve("--resume", str(broken)).wait(timeout=300) == 0
 
     for name in ("generations.jsonl", "generations.csv"):
