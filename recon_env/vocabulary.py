@@ -35,7 +35,7 @@ MANOEUVRES: dict[str, str] = {
     "search_area": "fly a lawnmower pattern over the search area; done once the target is detected",
     "orbit_target": "orbit the detected target inside classification range; done when classified",
     "evade_threat": "turn away from the most threatening aircraft or site at full speed",
-    "avoid_threat_zone": "skirt the nearest ground threat's tracking ring toward the current goal",
+    "avoid_threat_zone": "skirt the nearest ground threat's tracking ring toward the last goal",
     "return_to_base": "fly home; done when at base",
     "climb": "climb at the maximum rate while ticked (up to the ceiling)",
     "descend": "descend at the maximum rate while ticked (down to the floor)",

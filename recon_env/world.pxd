@@ -17,6 +17,7 @@ cdef class Blue:
     cdef double exposure[3]
     cdef double hold_alt
     cdef bint holding
+    cdef int goal  # the goal-directed manoeuvre flown last (-1: none yet)
     cdef KinematicFlightModel kinematic
     cdef signed char[::1] _flags, _near
     cdef int[::1] _levels

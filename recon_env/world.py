@@ -131,6 +131,7 @@ class Blue:
         self.sensor_narrow = False
         # level manoeuvres hold hold_alt while holding; climbing or descending clears it
         self.hold_alt, self.holding = sp.altitude, True
+        self.goal = -1
         self.exposure = [0.0, 0.0, 0.0]
         self.distance_flown = 0.0
         self.outcome = None  # or why it ended: returned, shot_down, crashed, ...
@@ -149,7 +150,8 @@ class Blue:
             self.state, self.waypoint, self.search_index, self.dwell_s, self.transmit_s,
             self.sensor_narrow, list(self.exposure), self.distance_flown, self.outcome,
             self.killed_by, self.returned, self.aborted, self.fuel_low, self.left_home,
-            self.bonus, self.threat_level, self.hold_alt, self.holding, self.flags.tolist(),
+            self.bonus, self.threat_level, self.hold_alt, self.holding, self.goal,
+            self.flags.tolist(),
             self.levels.tolist(), self.ranges.tolist(), self.near.tolist(),
             self.engaged_s.tolist())
 
@@ -157,7 +159,7 @@ class Blue:
         (s, self.waypoint, self.search_index, self.dwell_s, self.transmit_s, self.sensor_narrow,
          exposure, self.distance_flown, self.outcome, self.killed_by, self.returned,
          self.aborted, self.fuel_low, self.left_home, self.bonus, self.threat_level,
-         self.hold_alt, self.holding, flags, levels, ranges, near, engaged) = state
+         self.hold_alt, self.holding, self.goal, flags, levels, ranges, near, engaged) = state
         hold_state(self, s)
         self.exposure = exposure
         self.flags[:] = flags  # in place: the typed views keep pointing at these arrays
@@ -403,6 +405,9 @@ class World:
         ``b.sp_*`` (one branch per manoeuvre, in :data:`recon_env.vocabulary.MANOEUVRES`'s
         order)."""
         m: cython.int = b.manoeuvre
+        if m == _FOLLOW_ROUTE or m == _GOTO_SEARCH_AREA or m == _SEARCH_AREA or \
+                m == _RETURN_TO_BASE:
+            b.goal = m  # avoid_threat_zone skirts toward it
         if m == _FOLLOW_ROUTE:
             if b.waypoint >= self._n_route:
                 self._hold_course(b)
@@ -504,7 +509,8 @@ class World:
 
     @cython.cfunc
     def _avoid_threat_zone(self, b: Blue) -> cython.void:
-        """Skirt the nearest ground site's tracking ring on the side nearer the current goal."""
+        """Skirt the nearest ground site's tracking ring on the side nearer the goal the aircraft
+        last flew toward (route, search area or home)."""
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
         i: cython.Py_ssize_t
@@ -526,7 +532,13 @@ class World:
         outward: cython.double = atan2(b.east - g.east, b.north - g.north)
         goal_e: cython.double
         goal_n: cython.double
-        if b.waypoint < self._n_route:  # the current goal: route, then search area, then home
+        # the goal of the last goal-directed manoeuvre (route, search area or home); before
+        # any, or once the route it followed is flown, the mission's: route, area, then home
+        if b.goal == _GOTO_SEARCH_AREA or b.goal == _SEARCH_AREA:
+            goal_e, goal_n = self._area_e, self._area_n
+        elif b.goal == _RETURN_TO_BASE:
+            goal_e, goal_n = self._home_e, self._home_n
+        elif b.waypoint < self._n_route:
             goal_e, goal_n = self._route[3 * b.waypoint], self._route[3 * b.waypoint + 1]
         elif not self.classified:
             goal_e, goal_n = self._area_e, self._area_n

@@ -48,13 +48,13 @@ def test_reset_on_tick_placement_matters():
 
 def test_classify_first_classifies_a_guarded_target():
     """Variant 100 of scenario1 puts the target inside a SAM site's engagement ring: the chosen
-    baseline breaks away from the trackers until its fuel is gone, classify_first orbits the
-    target first and brings the report home."""
+    baseline breaks away from the trackers and comes home unclassified when its fuel runs low,
+    classify_first orbits the target first and brings the report home."""
     sc = recon_env.load_scenario("scenario1~100")
     base, first = (play(load_tree(name), sc, "kinematic", 100)
                    for name in ("baseline", "classify_first"))
     assert base.target_guarded_by == first.target_guarded_by == "sam-extra"
-    assert (base.outcome, base.classified) == ("fuel_out", False)
+    assert (base.outcome, base.classified) == ("aborted", False)
     assert first.outcome == "success"
 
 

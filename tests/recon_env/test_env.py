@@ -99,7 +99,7 @@ def test_random_policy_100_episodes(scenario):
         assert m["score"] == pytest.approx(total, abs=1e-9)
         assert info["sim_time"] == m["sim_time"] > 0
         outcomes.add(m["outcome"])
-    assert outcomes <= {"success", "shot_down", "crashed", "fuel_out", "timeout"}
+    assert outcomes <= {"success", "shot_down", "crashed", "fuel_out", "timeout", "aborted"}
 
 
 

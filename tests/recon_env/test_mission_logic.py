@@ -359,3 +359,29 @@ def test_the_world_writes_every_flag_by_its_name():
         slot = f"_{name.upper()}"
         assert f'{slot} = cython.declare(cython.Py_ssize_t, FLAG_INDEX["{name}"])' in source
         assert f"flags[{slot}] = " in source, f"world.py never writes flag {name}"
+
+
+def test_avoid_threat_zone_skirts_toward_the_goal_last_flown(make_scenario, make_world):
+    # A site 12 km ahead; the route's waypoint lies beyond it to the north-west, the search
+    # area to the north-east, home behind. Skirting goes round the side of the goal the
+    # aircraft last steered for: the route before any goal-directed manoeuvre.
+    site = dict(GROUND[0], east_m=0.0, north_m=32000.0)
+    avoid = MANOEUVRE_INDEX["avoid_threat_zone"]
+
+    def east_north_after(first):
+        w = make_world(make_scenario(
+            ground_threats=[site], agent={"east_m": 0.0, "north_m": 20000.0, "heading_deg": 0.0},
+            route={"waypoints": [[-25000.0, 40000.0, 3000.0]]},
+            search_area={"center_m": [25000.0, 45000.0], "target_m": [25000.0, 45000.0]}))
+        if first is not None:
+            w.step([(MANOEUVRE_INDEX[first], 0, 0, None)])
+        for _ in range(60):
+            w.step([(avoid, 0, 0, None)])
+        return w.blues[0].east, w.blues[0].north
+
+    assert east_north_after(None)[0] < -1000.0
+    assert east_north_after("follow_route")[0] < -1000.0
+    assert east_north_after("goto_search_area")[0] > 1000.0
+    assert east_north_after("search_area")[0] > 1000.0
+    assert east_north_after("return_to_base")[1] < 20000.0  # turned for home: the site lies away
+    assert east_north_after("hold_course")[0] < -1000.0  # no goal of its own: still the route

@@ -39,8 +39,10 @@ def test_team_env_keeps_every_aircraft_and_blacks_out_the_ended_ones(recipe):
     rng = np.random.default_rng(3)
     steps = end = 0
     blacked_out = False
+    last = None  # the aircraft that ended last
     while env.agents:
         ended = [b.name for b in world.blues if not b.active]  # before this step
+        last = next((b.name for b in world.blues if b.active), last)
         obs, rewards, terms, truncs, infos = env.step(
             {a: rng.integers([10, 2, 2]) for a in env.agents})
         steps += 1
@@ -62,7 +64,7 @@ def test_team_env_keeps_every_aircraft_and_blacks_out_the_ended_ones(recipe):
     assert steps == end + 1 and all(terms.values()) and all(truncs.values())
     assert not any(o.any() for o in obs.values()) and not any(rewards.values())
     # the aircraft that flew longest collected every step's team reward: the team score
-    assert max(returns.values()) == pytest.approx(world.score)
+    assert returns[last] == pytest.approx(world.score)
 
 
 def test_vector_env_has_a_row_per_aircraft_and_resets_itself(recipe):
