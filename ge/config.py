@@ -328,11 +328,26 @@ def parse_config(
     parts["grammar"] = dataclasses.replace(
         grammar, file=resolve_path(grammar.file, base, "grammars", ".bnf")
     )
+    init = parts["init"]
+    if init.seed_files:
+        parts["init"] = dataclasses.replace(init, seeds=init.seeds + tuple(
+            _seed_text(file, base, path) for file in init.seed_files))
     cfg = validate(RunConfig(fitness=fitness, path=path, **parts))
     from ge.plugins import check_fitness  # the registry; it imports no plugin until asked
 
     check_fitness(cfg)
     return cfg
+
+
+def _seed_text(file: str, base: Path, path: str) -> str:
+    """A seed phenotype from a file (relative to the config): its text, ``#`` comments cut."""
+    target = Path(file) if Path(file).is_absolute() else base / file
+    try:
+        text = target.read_text()
+    except OSError as exc:
+        raise ConfigError(f"{path}: [init] seed_files: cannot read {target} "
+                          f"({exc.strerror or exc})") from None
+    return "\n".join(line.partition("#")[0] for line in text.splitlines())
 
 
 def _fitness_section(data: dict[str, Any], path: str, base: Path) -> FitnessSection:

@@ -41,6 +41,7 @@ class InitSpec:
     tail_ratio: float = 0.5
     unique: bool = True
     seeds: tuple[str, ...] = ()  # phenotypes placed in the population first (off by default)
+    seed_files: tuple[str, ...] = ()  # files whose text ('#' comments cut) is a seed
 
 
 class Initialiser:

@@ -191,3 +191,30 @@ def test_set_option_overrides_before_validation():
         load_config("santafe", ("run.seed=three",))
     with pytest.raises(ConfigError, match=r"\[run\] population must be in \[2, 1000000\]"):
         load_config("santafe", ("run.population=1",))
+
+
+def test_the_seeded_arm_starts_from_the_hand_coded_baselines(tmp_path):
+    """ge_generator_free_seeded.toml reads the baselines from their files (comments cut) and
+    puts them first in generation 0; its unseeded twin differs only in that."""
+    import numpy as np
+
+    import bt
+    from baselines import load_tree
+    from ge.grammar import load_grammar
+    from ge.initialisation import Initialiser
+    from ge.mapper import Mapper
+
+    configs = Path(__file__).resolve().parents[2] / "baselines" / "configs"
+    seeded = load_config(configs / "ge_generator_free_seeded.toml")
+    twin = load_config(configs / "ge_generator_free.toml")
+    assert twin.init.seeds == () and seeded.grammar == twin.grammar
+    grammar = load_grammar(seeded.grammar.file)
+    ini = Initialiser(Mapper(grammar, max_depth=seeded.grammar.max_depth),
+                      seeded.grammar.codon_size, seeded.init)
+    pop = ini.population(10, np.random.default_rng(0))
+    first = [bt.to_text(bt.parse(ini.mapper(g).phenotype)) for g in pop[:2]]
+    assert first == [bt.to_text(bt.parse(load_tree(n))) for n in ("baseline", "classify_first")]
+    (tmp_path / "c.toml").write_text((configs / "ge_generator_free_seeded.toml").read_text()
+                                     .replace("../trees/baseline.bt", "missing.bt"))
+    with pytest.raises(ConfigError, match=r"c.toml: \[init\] seed_files: cannot read .*missing"):
+        load_config(tmp_path / "c.toml")
