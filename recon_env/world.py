@@ -510,7 +510,7 @@ class World:
     @cython.cfunc
     def _avoid_threat_zone(self, b: Blue) -> cython.void:
         """Skirt the nearest ground site's tracking ring on the side nearer the goal the aircraft
-        last flew toward (route, search area or home)."""
+        last flew toward (route, search area until the target is classified, or home)."""
         pi: cython.double = _PI
         two_pi: cython.double = TWO_PI
         i: cython.Py_ssize_t
@@ -532,12 +532,14 @@ class World:
         outward: cython.double = atan2(b.east - g.east, b.north - g.north)
         goal_e: cython.double
         goal_n: cython.double
-        # the goal of the last goal-directed manoeuvre (route, search area or home); before
-        # any, or once the route it followed is flown, the mission's: route, area, then home
-        if b.goal == _GOTO_SEARCH_AREA or b.goal == _SEARCH_AREA:
-            goal_e, goal_n = self._area_e, self._area_n
-        elif b.goal == _RETURN_TO_BASE:
+        # the goal of the last goal-directed manoeuvre (route, search area or home; the area's
+        # is spent once the target is classified: then home); before any, or once the route it
+        # followed is flown, the mission's: route, area, then home
+        searching: cython.bint = b.goal == _GOTO_SEARCH_AREA or b.goal == _SEARCH_AREA
+        if b.goal == _RETURN_TO_BASE or (searching and self.classified):
             goal_e, goal_n = self._home_e, self._home_n
+        elif searching:
+            goal_e, goal_n = self._area_e, self._area_n
         elif b.waypoint < self._n_route:
             goal_e, goal_n = self._route[3 * b.waypoint], self._route[3 * b.waypoint + 1]
         elif not self.classified:

@@ -368,13 +368,14 @@ def test_avoid_threat_zone_skirts_toward_the_goal_last_flown(make_scenario, make
     site = dict(GROUND[0], east_m=0.0, north_m=32000.0)
     avoid = MANOEUVRE_INDEX["avoid_threat_zone"]
 
-    def east_north_after(first):
+    def east_north_after(first, classified=False):
         w = make_world(make_scenario(
             ground_threats=[site], agent={"east_m": 0.0, "north_m": 20000.0, "heading_deg": 0.0},
             route={"waypoints": [[-25000.0, 40000.0, 3000.0]]},
             search_area={"center_m": [25000.0, 45000.0], "target_m": [25000.0, 45000.0]}))
         if first is not None:
             w.step([(MANOEUVRE_INDEX[first], 0, 0, None)])
+        w.classified = classified
         for _ in range(60):
             w.step([(avoid, 0, 0, None)])
         return w.blues[0].east, w.blues[0].north
@@ -384,4 +385,6 @@ def test_avoid_threat_zone_skirts_toward_the_goal_last_flown(make_scenario, make
     assert east_north_after("goto_search_area")[0] > 1000.0
     assert east_north_after("search_area")[0] > 1000.0
     assert east_north_after("return_to_base")[1] < 20000.0  # turned for home: the site lies away
+    # the search area is no goal once the target is classified: home is
+    assert east_north_after("goto_search_area", classified=True)[1] < 20000.0
     assert east_north_after("hold_course")[0] < -1000.0  # no goal of its own: still the route
