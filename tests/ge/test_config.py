@@ -218,3 +218,10 @@ def test_the_seeded_arm_starts_from_the_hand_coded_baselines(tmp_path):
                                      .replace("../trees/baseline.bt", "missing.bt"))
     with pytest.raises(ConfigError, match=r"c.toml: \[init\] seed_files: cannot read .*missing"):
         load_config(tmp_path / "c.toml")
+    # the structured recon grammar cannot write the baselines: named before any run starts
+    (tmp_path / "c.toml").write_text((configs / "ge_generator_free_seeded.toml").read_text()
+                                     .replace('file = "recon_free"', 'file = "recon"')
+                                     .replace("../trees/", f"{configs.parent / 'trees'}/"))
+    with pytest.raises(ConfigError, match=r"c.toml: \[init\] seed_files '.*baseline.bt': not a "
+                                          r"tree the grammar .*recon.bnf derives"):
+        load_config(tmp_path / "c.toml")
