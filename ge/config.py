@@ -333,7 +333,6 @@ def parse_config(
         parts["init"] = dataclasses.replace(init, seeds=init.seeds + tuple(
             _seed_text(file, base, path) for file in init.seed_files))
     cfg = validate(RunConfig(fitness=fitness, path=path, **parts))
-    _check_seeds(cfg, init)
     from ge.plugins import check_fitness  # the registry; it imports no plugin until asked
 
     check_fitness(cfg)
@@ -349,27 +348,6 @@ def _seed_text(file: str, base: Path, path: str) -> str:
         raise ConfigError(f"{path}: [init] seed_files: cannot read {target} "
                           f"({getattr(exc, 'strerror', None) or exc})") from None
     return "\n".join(line.partition("#")[0] for line in text.splitlines())
-
-
-def _check_seeds(cfg: RunConfig, given: InitSpec) -> None:
-    """Every seed phenotype is derivable from the grammar: else a ConfigError naming the seed
-    (its index in ``seeds`` or its file) before any run starts."""
-    if not cfg.init.seeds:
-        return
-    from ge.derivation import parse_phenotype
-    from ge.errors import PhenotypeParseError
-    from ge.grammar import load_grammar
-
-    g = cfg.grammar
-    grammar = load_grammar(g.file)
-    labels = [f"seeds[{k}]" for k in range(len(given.seeds))] + [
-        f"seed_files {file!r}" for file in given.seed_files]
-    for label, text in zip(labels, cfg.init.seeds, strict=True):
-        try:
-            parse_phenotype(grammar, text, g.max_depth)
-        except PhenotypeParseError:
-            raise ConfigError(f"{cfg.path}: [init] {label}: not a tree the grammar {g.file} "
-                              f"derives within [grammar] max_depth {g.max_depth}") from None
 
 
 def _fitness_section(data: dict[str, Any], path: str, base: Path) -> FitnessSection:

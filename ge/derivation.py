@@ -134,7 +134,7 @@ def parse_phenotype(grammar: Grammar, text: str, max_depth: int) -> Node:
     if full is not None:
         return _build(grammar.start.index, *full, 1)
     raise PhenotypeParseError(
-        f"{grammar.source}: seed phenotype {text[:60]!r} cannot be derived from the grammar "
+        f"{grammar.source}: seed phenotype {target[:60]!r} cannot be derived from the grammar "
         f"within depth {max_depth}"
     )
 

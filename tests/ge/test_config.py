@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ge.config import load_config, parse_config
-from ge.errors import ConfigError
+from ge.errors import ConfigError, PhenotypeParseError
 
 CONFIGS = sorted((Path(__file__).resolve().parents[2] / "ge" / "configs").glob("*.toml"))
 
@@ -218,10 +218,9 @@ def test_the_seeded_arm_starts_from_the_hand_coded_baselines(tmp_path):
                                      .replace("../trees/baseline.bt", "missing.bt"))
     with pytest.raises(ConfigError, match=r"c.toml: \[init\] seed_files: cannot read .*missing"):
         load_config(tmp_path / "c.toml")
-    # the structured recon grammar cannot write the baselines: named before any run starts
-    (tmp_path / "c.toml").write_text((configs / "ge_generator_free_seeded.toml").read_text()
-                                     .replace('file = "recon_free"', 'file = "recon"')
-                                     .replace("../trees/", f"{configs.parent / 'trees'}/"))
-    with pytest.raises(ConfigError, match=r"c.toml: \[init\] seed_files '.*baseline.bt': not a "
-                                          r"tree the grammar .*recon.bnf derives"):
-        load_config(tmp_path / "c.toml")
+    # the structured recon grammar cannot write the baselines: the error quotes the tree's text
+    recon = load_grammar(seeded.grammar.file.replace("recon_free", "recon"))
+    with pytest.raises(PhenotypeParseError, match=r"recon.bnf: seed phenotype "
+                                                  r"'reactive_sequence\(force_success"):
+        Initialiser(Mapper(recon, max_depth=20), seeded.grammar.codon_size,
+                    seeded.init).population(10, np.random.default_rng(0))
