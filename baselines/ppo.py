@@ -15,7 +15,8 @@ Dict flattened by ``gymnasium.wrappers.FlattenObservation`` and scaled by SB3's
 rewards are the env's own, so an episode's return is its mission score.
 
 Training episodes are drawn as ge's recon fitness draws them (``ge.fitnesses.recon.RolloutFitness``
-and its warm env pool are reused): on ``"NAME~*"`` episode seed ``k`` plays variant ``k`` of NAME,
+and its warm env pool are reused): on ``"NAME~*"`` episode seed ``k`` plays variant ``k`` of NAME (on ``"gen:PRESET~*"``
+generator draw ``k``),
 on a plain scenario seed ``k`` is the episode seed. Seeds run from ``--first-seed`` up and wrap
 around below the validation seeds (900, ``ge.config``), so no training episode sees a validation or
 held-out (>= 1000) seed; with ``--n-envs`` copies, copy ``i`` plays every ``n``-th seed from
@@ -82,6 +83,12 @@ def training_seeds(first: int, copies: int = 1) -> list[list[int]]:
             f"copies (seeds {VALIDATION_SEED}-999 validate ge runs, seeds from 1000 are held-out "
             f"variants: never trained on), got {first}")
     return [list(range(first + i, VALIDATION_SEED, copies)) for i in range(copies)]
+
+
+def first_case(scenario: str) -> str:
+    """The scenario a family's (``NAME~*``, ``gen:PRESET~*``) episode seed 0 plays; a plain
+    name itself."""
+    return f"{scenario.removesuffix(FAMILY)}~0" if scenario.endswith(FAMILY) else scenario
 
 
 class RotatingScenario(gymnasium.Env):
@@ -162,7 +169,7 @@ def train(scenario: str, steps: int, seed: int, out: Path, n_envs: int = 16,
           hyperparameters: dict[str, Any] | None = None, verbose: bool = False
           ) -> dict[str, Any]:
     """Train PPO for ``steps`` env steps; write the run folder ``out``; its ``ppo.json``."""
-    recon_env.load_scenario(scenario.removesuffix(FAMILY))  # a bad name fails here, clearly
+    recon_env.load_scenario(first_case(scenario))  # a bad name fails here, clearly
     hp = {**HYPERPARAMETERS, **(hyperparameters or {})}
     seeds = training_seeds(first_seed, n_envs)
     torch.set_num_threads(1)
@@ -200,7 +207,7 @@ class PPOPolicy:
         folder = Path(folder)
         meta = read_meta(folder)
         torch.set_num_threads(1)
-        env = gymnasium.make("Recon-v0", scenario=meta["scenario"].removesuffix(FAMILY))
+        env = gymnasium.make("Recon-v0", scenario=first_case(meta["scenario"]))
         self._space = env.observation_space  # the Dict the policy's observations come in
         flat = FlattenObservation(env)  # what the normaliser was trained on (spaces checked)
         self._normaliser = VecNormalize.load(str(folder / NORMALISER), DummyVecEnv([lambda: flat]))

@@ -77,6 +77,19 @@ def test_same_seed_same_model_and_same_evaluation(tmp_path):
     assert [{**r, "tree": ""} for r in rows[0]] == [{**r, "tree": ""} for r in rows[1]]
 
 
+def test_trains_and_flies_on_generator_draws(tmp_path):
+    folder = tmp_path / "gen"
+    meta = train("gen:default~*", 128, 0, folder, n_envs=2, hyperparameters=TINY)
+    assert meta["scenario"] == "gen:default~*" and meta["env_steps"] == 128
+    env = RotatingScenario("gen:default~*", [3])
+    direct = gym.make("Recon-v0", scenario="gen:default~3").reset(seed=3)[0]
+    assert all(np.array_equal(env.reset()[0][k], direct[k]) for k in direct)
+    env.close()
+    policy = PPOPolicy(folder)
+    env = gym.make("Recon-v0", scenario="gen:default~1500000")
+    assert env.action_space.contains(policy(env.reset(seed=0)[0]))
+
+
 def test_policy_acts_in_the_behaviour_space_deterministically(run):
     policy = PPOPolicy(run)
     env = gym.make("Recon-v0", scenario="scenario3")
