@@ -15,12 +15,12 @@ Dict flattened by ``gymnasium.wrappers.FlattenObservation`` and scaled by SB3's
 rewards are the env's own, so an episode's return is its mission score.
 
 Training episodes are drawn as ge's recon fitness draws them (``ge.fitnesses.recon.RolloutFitness``
-and its warm env pool are reused): on ``"NAME~*"`` episode seed ``k`` plays variant ``k`` of NAME (on ``"gen:PRESET~*"``
-generator draw ``k``),
-on a plain scenario seed ``k`` is the episode seed. Seeds run from ``--first-seed`` up and wrap
-around below the validation seeds (900, ``ge.config``), so no training episode sees a validation or
-held-out (>= 1000) seed; with ``--n-envs`` copies, copy ``i`` plays every ``n``-th seed from
-``first + i``.
+and its warm env pool are reused): on ``"NAME~*"`` episode seed ``k`` plays variant ``k`` of NAME
+(on ``"gen:PRESET~*"`` generator draw ``k``), on a plain scenario seed ``k`` is the episode seed.
+Seeds run from ``--first-seed`` up and wrap around below the validation seeds (900,
+``ge.config``), so no training episode sees a validation or held-out (>= 1000) seed (generator
+draws 0-899 lie in ``recon_env.seeds.GENERATOR_TRAIN``); with ``--n-envs`` copies, copy ``i``
+plays every ``n``-th seed from ``first + i``.
 
 The run folder receives ``model.zip`` (SB3), ``vecnormalize.pkl`` and ``ppo.json`` (config,
 hyperparameters, env steps, wall time, versions, a training curve). Same ``--seed``, same

@@ -37,7 +37,26 @@ def preset_dict(name: str = "default") -> dict:
 
 
 def test_presets():
-    assert {"easy", "default", "hard"} <= set(list_presets())
+    assert {"easy", "default", "hard", "broad"} <= set(list_presets())
+
+
+def test_broad_preset_follows_its_rule():
+    """broad.toml's header: the hull of the three presets' ranges, widened by half its width
+    on each side and cut to the file format's bounds; probabilities their mean; templates
+    equally likely."""
+    presets = [load_distribution(n) for n in ("easy", "default", "hard")]
+    broad = load_distribution("broad")
+    for table, fields in generator.RANGES.items():
+        for field, (least, greatest) in fields.items():
+            lo = min(d.range(table, field)[0] for d in presets)
+            hi = max(d.range(table, field)[1] for d in presets)
+            want = (max(least, lo - (hi - lo) / 2), min(greatest, hi + (hi - lo) / 2))
+            assert broad.range(table, field) == pytest.approx(want), (table, field)
+    for table, fields in broad.scalars.items():
+        for field, value in fields.items():
+            mean = sum(d.scalars[table][field] for d in presets) / len(presets)
+            assert value == pytest.approx(mean), (table, field)
+    assert all(set(w.values()) == {1.0} for w in broad.templates.values())
 
 
 def test_same_number_same_scenario_and_numbers_differ():
@@ -180,14 +199,14 @@ def oracle_share(preset: str, draws: int) -> float:
         return sum(pool.map(_oracle_successes, [preset] * 2, halves)) / draws
 
 
-@pytest.mark.parametrize("preset", ["easy", "default", "hard"])
+@pytest.mark.parametrize("preset", ["easy", "default", "hard", "broad"])
 def test_oracle_solves_most_draws_of_each_preset(preset):
     share = oracle_share(preset, 2000)
     assert share >= ORACLE_SHARE, f"{preset}: the oracle solved {share:.3f} of 2000 draws"
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("preset", ["easy", "default", "hard"])
+@pytest.mark.parametrize("preset", ["easy", "default", "hard", "broad"])
 def test_oracle_solves_most_of_10000_draws(preset):
     share = oracle_share(preset, 10000)
     assert share >= ORACLE_SHARE, f"{preset}: the oracle solved {share:.3f} of 10000 draws"
