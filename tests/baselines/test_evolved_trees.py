@@ -54,3 +54,27 @@ def test_evolved_trees_load_by_name_like_the_baseline():
     assert entry.name == "evolved_experiment3" and not entry.ppo
     assert entry.text == tree_path("evolved_experiment3").read_text(encoding="utf-8")
     assert load_entry("baseline").name == "baseline"
+
+
+GENERATOR_PICKS = ("evolved_generator", "evolved_generator_broad")
+
+
+@pytest.mark.parametrize("name", GENERATOR_PICKS)
+def test_generator_pick_header_names_its_config_size_and_log(name):
+    """A designated pick of issue 23 says which config and run made it, its size, and the log of
+    docs/generalisation.md that designated it; that log names the shipped file."""
+    assert name in list_trees()
+    text = load_tree(name)
+    tree = bt.parse(text, recon_env.vocabulary(), source=name)
+    head = header(text)
+    config = re.search(r"Config: (baselines/configs/(\S+)\.toml); run seed (\d+)\.", head)
+    assert config and (REPO / config[1]).is_file()
+    assert f"configuration {config[2]} " in head.replace("\n# ", " ")
+    assert f"--config {config[1]}" in head
+    assert f"/seed{config[3]}/best.txt" in head
+    assert f"{bt.complexity(tree)} nodes, depth {bt.depth(tree)}." in head
+    log = re.search(r"log (\d+)\)", head)
+    assert log, "the header names no log of docs/generalisation.md"
+    doc = (REPO / "docs" / "generalisation.md").read_text(encoding="utf-8")
+    section = doc.split(f"\n**{log[1]}. ", 1)[1].split("\n**", 1)[0]  # up to its suite flight
+    assert f"`baselines/trees/{name}.bt`" in section and f"seed {config[3]}'s" in section
