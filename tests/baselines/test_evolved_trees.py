@@ -56,14 +56,17 @@ def test_evolved_trees_load_by_name_like_the_baseline():
     assert load_entry("baseline").name == "baseline"
 
 
-GENERATOR_PICKS = ("evolved_generator", "evolved_generator_broad")
+GENERATOR_PICKS = [name for name in list_trees() if name.startswith("evolved_generator")]
+
+
+def test_generator_picks_are_found():
+    assert {"evolved_generator", "evolved_generator_broad"} <= set(GENERATOR_PICKS)
 
 
 @pytest.mark.parametrize("name", GENERATOR_PICKS)
 def test_generator_pick_header_names_its_config_size_and_log(name):
     """A designated pick of issue 23 says which config and run made it, its size, and the log of
     docs/generalisation.md that designated it; that log names the shipped file."""
-    assert name in list_trees()
     text = load_tree(name)
     tree = bt.parse(text, recon_env.vocabulary(), source=name)
     head = header(text)
