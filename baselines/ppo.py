@@ -60,7 +60,7 @@ from ge.errors import GEError
 from ge.fitnesses.recon import RolloutFitness, settings
 from recon_env.mission import MissionRecord
 from recon_env.scenario import ScenarioError
-from recon_env.variants import FAMILY
+from recon_env.variants import family_member
 
 VALIDATION_SEED = EvaluationSection.validation_seed  # training seeds stay below it
 MODEL, NORMALISER, META = "model.zip", "vecnormalize.pkl", "ppo.json"
@@ -83,12 +83,6 @@ def training_seeds(first: int, copies: int = 1) -> list[list[int]]:
             f"copies (seeds {VALIDATION_SEED}-999 validate ge runs, seeds from 1000 are held-out "
             f"variants: never trained on), got {first}")
     return [list(range(first + i, VALIDATION_SEED, copies)) for i in range(copies)]
-
-
-def first_case(scenario: str) -> str:
-    """The scenario a family's (``NAME~*``, ``gen:PRESET~*``) episode seed 0 plays; a plain
-    name itself."""
-    return f"{scenario.removesuffix(FAMILY)}~0" if scenario.endswith(FAMILY) else scenario
 
 
 class RotatingScenario(gymnasium.Env):
@@ -169,7 +163,7 @@ def train(scenario: str, steps: int, seed: int, out: Path, n_envs: int = 16,
           hyperparameters: dict[str, Any] | None = None, verbose: bool = False
           ) -> dict[str, Any]:
     """Train PPO for ``steps`` env steps; write the run folder ``out``; its ``ppo.json``."""
-    recon_env.load_scenario(first_case(scenario))  # a bad name fails here, clearly
+    recon_env.load_scenario(family_member(scenario, 0))  # a bad name fails here, clearly
     hp = {**HYPERPARAMETERS, **(hyperparameters or {})}
     seeds = training_seeds(first_seed, n_envs)
     torch.set_num_threads(1)
@@ -207,7 +201,7 @@ class PPOPolicy:
         folder = Path(folder)
         meta = read_meta(folder)
         torch.set_num_threads(1)
-        env = gymnasium.make("Recon-v0", scenario=first_case(meta["scenario"]))
+        env = gymnasium.make("Recon-v0", scenario=family_member(meta["scenario"], 0))
         self._space = env.observation_space  # the Dict the policy's observations come in
         flat = FlattenObservation(env)  # what the normaliser was trained on (spaces checked)
         self._normaliser = VecNormalize.load(str(folder / NORMALISER), DummyVecEnv([lambda: flat]))

@@ -24,6 +24,12 @@ from recon_env.seeds import VARIANT_HELDOUT
 FAMILY = "~*"  # "NAME~*" names the family of NAME's variants (a fitness plays variant k on seed k)
 
 
+def family_member(name: str, k: int) -> str:
+    """Member ``k`` of a family (``NAME~*`` -> ``NAME~k``, ``gen:PRESET~*`` -> ``gen:PRESET~k``);
+    a plain scenario name is itself."""
+    return f"{name.removesuffix(FAMILY)}~{k}" if name.endswith(FAMILY) else name
+
+
 def _offset(rng: np.random.Generator, lo: float, hi: float) -> tuple[float, float]:
     r, a = lo + (hi - lo) * rng.random(), rng.random() * 2.0 * math.pi
     return r * math.sin(a), r * math.cos(a)

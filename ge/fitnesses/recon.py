@@ -54,7 +54,7 @@ from recon_env.seeds import (
     GENERATOR_VALIDATION,
     VARIANT_HELDOUT,
 )
-from recon_env.variants import FAMILY
+from recon_env.variants import FAMILY, family_member
 
 VARIANT_POOL = 16  # variant envs kept warm beyond the listed scenarios
 EPISODE_LOOPS = ("auto", "gym")  # auto: the compiled runner wherever it can fly the env
@@ -138,8 +138,7 @@ class RolloutFitness(EpisodeFitness):
 
     def cases(self, seeds: tuple[int, ...]) -> list[tuple[str, int]]:
         """The (scenario, episode seed) pairs an evaluation on ``seeds`` plays."""
-        return [(f"{s.removesuffix(FAMILY)}~{k}" if s.endswith(FAMILY) else s, k)
-                for s in self.scenarios for k in seeds or (0,)]
+        return [(family_member(s, k), k) for s in self.scenarios for k in seeds or (0,)]
 
     def case_of(self, record: dict[str, Any]) -> tuple[str, int]:
         """The (scenario, seed) pair an episode record answers."""
@@ -347,7 +346,7 @@ class ReconPlugin:
                   p, f"[fitness] {key}", f"one of {list(FLIGHT_MODELS)}", value)
         for name in s.scenarios:  # a family is checked by its member 0
             try:
-                load_scenario(name.removesuffix(FAMILY) + "~0" if name.endswith(FAMILY) else name)
+                load_scenario(family_member(name, 0))
             except ScenarioError as exc:
                 raise ConfigError(f"{p}: [fitness] scenarios: {exc}") from exc
         families = [name for name in s.scenarios if name.endswith(FAMILY)]
