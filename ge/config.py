@@ -29,6 +29,7 @@ from ge.selection import SELECTIONS, TIE_BREAKS
 PACKAGE_DIR = Path(__file__).parent
 MAX_COUNT = 1_000_000  # population and generations beyond this are a typo, not a run
 MAX_CODON = 2**31 - 1  # codons are drawn as 32-bit ints
+VALIDATION_RULES = ("best", "one_se")  # [evaluation] validation_rule
 
 
 @dataclass(frozen=True)
@@ -292,7 +293,7 @@ def validate(cfg: RunConfig) -> RunConfig:
     check(e.validation_episodes >= 0, p, "[evaluation] validation_episodes", ">= 0",
            e.validation_episodes)
     check(e.validation_top >= 1, p, "[evaluation] validation_top", ">= 1", e.validation_top)
-    one_of(p, "[evaluation] validation_rule", e.validation_rule, ("best", "one_se"))
+    one_of(p, "[evaluation] validation_rule", e.validation_rule, VALIDATION_RULES)
     return cfg
 
 

@@ -1,12 +1,13 @@
 """How good would finished runs' picks be with another validation set?
 
     python -m ge.pick_study RUN [RUN ...] --validation 900-929 900-999 --judge 800-899
-        [--groups 5] [--workers N] [--out FILE]
+        [--rules best one_se] [--groups 5] [--workers N] [--out FILE]
 
 Each run's validation candidates (``summary.json``: every generation's champion and the best of
 the last population) are flown once, with the run's own fitness config (newest checkpoint), on
 the validation and judge seeds together. For each validation range, each run picks a candidate
-by its own rule (:func:`ge.engine.final_order`) on that range's episodes, and the judge seeds,
+by its own rule (:func:`ge.engine.final_order`; ``--rules`` sets the rules to compare instead)
+on that range's episodes, and the judge seeds,
 which no pick sees, score the pick. Across runs, every group of ``--groups`` runs takes the run
 whose pick validated best (:func:`best_run`, the rule ``baselines.report`` uses); the table
 sets that tree's judged success beside the group's best. Candidates are judged as evolved, not
@@ -29,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ge.checkpoint import latest_checkpoint
+from ge.config import VALIDATION_RULES
 from ge.engine import final_order
 from ge.errors import GEError
 from ge.executors import build_executor
@@ -109,24 +111,27 @@ def best_run(picks: Sequence[Fitness | None]) -> int:
 
 
 def study(runs: Sequence[Candidates], validations: Sequence[tuple[int, ...]],
-          judge: tuple[int, ...], group: int, seed: int = 0) -> list[dict[str, float]]:
-    """One row per validation range: the picks' judged success within runs and across groups."""
+          judge: tuple[int, ...], group: int, seed: int = 0,
+          rules: Sequence[str | None] = (None,)) -> list[dict]:
+    """One row per pick rule and validation range: the picks' judged success within runs and
+    across groups. A rule of None is each run's own."""
     groups = list(itertools.combinations(range(len(runs)), min(group, len(runs))))
     if len(groups) > MAX_GROUPS:
         rng = np.random.default_rng(seed)
         groups = [groups[i] for i in rng.choice(len(groups), MAX_GROUPS, replace=False)]
     rows = []
-    for seeds in validations:
+    for rule, seeds in itertools.product(rules, validations):
         picks, judged = [], []
         for c in runs:
             checked = [on_seeds(f, seeds) for f in c.flown]
-            k = final_order(checked, c.rule, c.tie_break)[0]
+            k = final_order(checked, rule or c.rule, c.tie_break)[0]
             picks.append(checked[k])
             judged.append(on_seeds(c.flown[k], judge).extra["success_rate"])
         chosen = [judged[g[best_run([picks[i] for i in g])]] for g in groups]
         best = [max(judged[i] for i in g) for g in groups]
         rows.append({
-            "validation": f"{seeds[0]}-{seeds[-1]}", "episodes": len(seeds),
+            "rule": rule or "own", "validation": f"{seeds[0]}-{seeds[-1]}",
+            "episodes": len(seeds),
             "within": statistics.fmean(judged),
             "nodes": statistics.fmean(p.get("complexity") for p in picks),
             "across": statistics.fmean(chosen), "best": statistics.fmean(best),
@@ -144,12 +149,12 @@ def table(rows: Sequence[dict], runs: Sequence[Candidates], judge: tuple[int, ..
         f"{len(runs)} runs; judged on seeds {judge[0]}-{judge[-1]} ({len(judge)} episodes); "
         f"the best candidate of each run would score {oracle:.3f} there on average.",
         "",
-        f"| validation seeds | episodes | pick's judged success (mean over runs) | nodes | "
+        f"| rule | validation seeds | episodes | pick's judged success (mean over runs) | nodes | "
         f"groups of {k}: picked run | groups of {k}: best run | behind by |",
-        "|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        lines.append(f"| {r['validation']} | {r['episodes']} | {r['within']:.3f} | "
+        lines.append(f"| {r['rule']} | {r['validation']} | {r['episodes']} | {r['within']:.3f} | "
                      f"{r['nodes']:.1f} | {r['across']:.3f} | {r['best']:.3f} | "
                      f"{r['best'] - r['across']:.3f} |")
     return "\n".join(lines) + "\n"
@@ -163,6 +168,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         metavar="FIRST-LAST", help="validation seed ranges to compare")
     parser.add_argument("--judge", type=seed_range, required=True, metavar="FIRST-LAST",
                         help="seeds no pick sees, which score the picks")
+    parser.add_argument("--rules", nargs="+", choices=VALIDATION_RULES,
+                        help="pick rules to compare (default: each run's own)")
     parser.add_argument("--groups", type=int, default=5, help="runs per group (default 5)")
     parser.add_argument("--workers", type=int, default=0, help="0: one per CPU")
     parser.add_argument("--out", help="also write the table (Markdown) here")
@@ -181,8 +188,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (GEError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    text = table(study(runs, args.validation, args.judge, args.groups), runs, args.judge,
-                 args.groups)
+    rows = study(runs, args.validation, args.judge, args.groups, rules=args.rules or (None,))
+    text = table(rows, runs, args.judge, args.groups)
     print(text, end="")
     if args.out:
         Path(args.out).write_text(text)

@@ -34,6 +34,18 @@ def test_a_longer_validation_exposes_the_lucky_candidate():
     assert (short["nodes"], longer["nodes"]) == (9.0, 10.0)
 
 
+def test_rules_are_compared_on_every_validation_range():
+    # the small tree's mean 3.17 on seeds 1-3 lies within one standard error (1.15) of the
+    # big one's 4, so one_se picks it there, and it fails the judge
+    big = flown(12, s1=(6, True), s2=(2, True), s3=(4, True), s9=(4, True))
+    small = flown(5, s1=(3, True), s2=(3, True), s3=(3.5, True), s9=(0, False))
+    z = Candidates("z", "best", ("complexity", "depth"), [big, small])
+    rows = study([z], [(1, 2, 3)], (9,), group=1, rules=("best", "one_se"))
+    assert [(r["rule"], r["within"], r["nodes"]) for r in rows] == [
+        ("best", 1.0, 12.0), ("one_se", 0.0, 5.0)]
+    assert study([z], [(1, 2, 3)], (9,), group=1)[0]["rule"] == "own"
+
+
 def test_on_seeds_gives_what_the_rollout_fitness_would():
     fit = on_seeds(LUCKY, (2, 3))
     assert fit.value == 2.5 and fit.extra["success_rate"] == 0.5
@@ -76,7 +88,12 @@ def test_on_a_real_run(tmp_path, capsys):
                  "--groups", "1", "--workers", "1", "--out", str(out)]) == 0
     text = out.read_text()
     assert text == capsys.readouterr().out
-    own, longer = (line.split(" | ") for line in text.splitlines() if line.startswith("| 900-"))
-    assert own[1] == "2" and longer[1] == "4"
+    own, longer = (line.split(" | ") for line in text.splitlines() if line.startswith("| own |"))
+    assert own[2] == "2" and longer[2] == "4"
     # on the run's own validation seeds the study makes the run's own pick
-    assert own[3] == f"{result.summary['best_extra']['complexity']:.1f}"
+    assert own[4] == f"{result.summary['best_extra']['complexity']:.1f}"
+    assert main([str(tmp_path), "--validation", "900-901", "--judge", "800-801", "--groups", "1",
+                 "--workers", "1", "--rules", "best", "one_se"]) == 0
+    rules = [line.split(" | ")[0] for line in capsys.readouterr().out.splitlines()
+             if " | 900-901 | " in line]
+    assert rules == ["| best", "| one_se"]
