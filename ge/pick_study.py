@@ -7,12 +7,11 @@ Each run's validation candidates (``summary.json``: every generation's champion 
 the last population) are flown once, with the run's own fitness config (newest checkpoint), on
 the validation and judge seeds together. For each validation range, each run picks a candidate
 by its own rule (:func:`ge.engine.final_order`; ``--rules`` sets the rules to compare instead)
-on that range's episodes, and the judge seeds,
-which no pick sees, score the pick. Across runs, every group of ``--groups`` runs takes the run
-whose pick validated best (:func:`best_run`, the rule ``baselines.report`` uses); the table
-sets that tree's judged success beside the group's best. Candidates are judged as evolved, not
-trimmed, so each flies once. The judge seeds must be used nowhere else (training, validation,
-held-out reports) for the table to mean anything.
+on that range's episodes, and the judge seeds, which no pick sees, score the pick. Across runs,
+every group of ``--groups`` runs takes the run whose pick validated best (:func:`best_run`, the
+rule ``baselines.report`` uses); the table sets that tree's judged success beside the group's
+best. Candidates are judged as evolved, not trimmed, so each flies once. The judge seeds must
+be used nowhere else (training, validation, held-out reports) for the table to mean anything.
 """
 
 from __future__ import annotations
