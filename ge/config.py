@@ -73,7 +73,12 @@ class VariationSection:
 
 @dataclass(frozen=True)
 class SelectionSection:
-    """``[selection]``: parent selection, elitism, replacement and tie-breaks."""
+    """``[selection]``: parent selection, elitism, replacement and tie-breaks.
+
+    ``islands > 1`` splits the population into that many equal islands (generational
+    replacement only): parents, elites (``elitism`` per island) and offspring stay on their
+    island, and every ``migration_interval`` generations the ``migrants`` best of each island
+    replace offspring on the next one (a ring)."""
 
     method: str = "tournament"
     tournament_size: int = 3
@@ -81,6 +86,9 @@ class SelectionSection:
     elitism: int = 1
     replacement: str = "generational"
     tie_break: tuple[str, ...] = TIE_BREAKS
+    islands: int = 1
+    migration_interval: int = 10
+    migrants: int = 1
 
 
 @dataclass(frozen=True)
@@ -98,11 +106,12 @@ class EvaluationSection:
     ``max(episodes, top_episodes)`` long.
 
     Validation (``validation_episodes > 0``): at the end of the run the best phenotype of every
-    generation and the ``validation_top`` best of the last population are evaluated on seeds
-    ``validation_seed + k``; the best of them on those seeds is the run's result (a rotating,
-    noisy training fitness is a poor judge of the final pick). ``validation_rule = "one_se"``
-    takes the simplest candidate within one standard error of that best instead. A fitness
-    may validate with a version of its own (recon: another flight model, see its plugin).
+    generation and the ``validation_top`` best of the last population (of each island) are
+    evaluated on seeds ``validation_seed + k``; the best of them on those seeds is the run's
+    result (a rotating, noisy training fitness is a poor judge of the final pick).
+    ``validation_rule = "one_se"`` takes the simplest candidate within one standard error of
+    that best instead. A fitness may validate with a version of its own (recon: another flight
+    model, see its plugin).
     """
 
     episodes: int = 0
@@ -270,6 +279,18 @@ def validate(cfg: RunConfig) -> RunConfig:
            s.tournament_prob)
     check(0 <= s.elitism < r.population, p, "[selection] elitism",
            f"in [0, population={r.population})", s.elitism)
+    check(s.islands >= 1 and r.population % s.islands == 0, p, "[selection] islands",
+          f"a divisor of population ({r.population})", s.islands)
+    if s.islands > 1:
+        island = r.population // s.islands
+        check(s.replacement == "generational", p, "[selection] islands",
+              "1 with steady-state replacement", s.islands)
+        check(s.elitism < island, p, "[selection] elitism",
+              f"below the island size ({island})", s.elitism)
+        check(s.migration_interval >= 1, p, "[selection] migration_interval", ">= 1",
+              s.migration_interval)
+        check(0 <= s.migrants <= island - s.elitism, p, "[selection] migrants",
+              f"in [0, island size - elitism = {island - s.elitism}]", s.migrants)
     for name in s.tie_break:
         one_of(p, "[selection] tie_break entry", name, TIE_BREAKS)
     check(e.episodes >= 0, p, "[evaluation] episodes", ">= 0", e.episodes)

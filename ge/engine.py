@@ -10,6 +10,9 @@ population are offspring of selected parents. Steady state: offspring are made a
 two at a time and each replaces the current worst individual when it ranks better; one
 generation is ``population`` offspring. Offspring that map invalid are re-drawn from the same
 parents up to ``max_retries`` times, then kept as invalid (worst fitness); the draws are logged.
+Islands (``[selection] islands``) breed apart, each as a small generational population, and
+swap their best in a ring every ``migration_interval`` generations; the whole population is
+still evaluated as one batch on the generation's seeds.
 """
 
 from __future__ import annotations
@@ -222,21 +225,33 @@ class Evolution:
         return self._record(stats, t0)
 
     def _generational(self, state: RunState) -> EvalStats:
-        pop, rng, size = state.population, state.rng, self.config.run.population
         sel = self.config.selection
-        order = rank_order([i.fitness for i in pop], sel.tie_break)
-        elites = [pop[i] for i in order[: sel.elitism]]
-        n_kids = size - len(elites)
-        parents = self._select(pop, 2 * math.ceil(n_kids / 2), rng)
-        kids: list[Individual] = []
-        for i in range(0, len(parents), 2):
-            kids.extend(self._offspring(pop[parents[i]], pop[parents[i + 1]], rng))
-        state.population = [Individual(e.genome, e.phenotype, e.used_codons) for e in elites]
-        state.population += kids[:n_kids]
+        size = len(state.population) // sel.islands
+        islands = [state.population[k * size:(k + 1) * size] for k in range(sel.islands)]
+        bred = [self._breed(island, state.rng) for island in islands]
+        if sel.islands > 1 and sel.migrants and state.generation % sel.migration_interval == 0:
+            for k, island in enumerate(islands):
+                best = rank_order([i.fitness for i in island], sel.tie_break)[: sel.migrants]
+                bred[(k + 1) % sel.islands][size - sel.migrants:] = [_fresh(island[i])
+                                                                     for i in best]
+        state.population = [ind for island in bred for ind in island]
         stats = self._evaluate(state.population, state.generation)
         stats += self._race(state.population, state.generation)
         self._refine(state.population, state.generation)
         return stats
+
+    def _breed(self, pop: list[Individual], rng: np.random.Generator) -> list[Individual]:
+        """The next generation of ``pop`` (the population or one island): its elites, then
+        offspring of parents selected from it."""
+        sel = self.config.selection
+        order = rank_order([i.fitness for i in pop], sel.tie_break)
+        elites = [_fresh(pop[i]) for i in order[: sel.elitism]]
+        n_kids = len(pop) - len(elites)
+        parents = self._select(pop, 2 * math.ceil(n_kids / 2), rng)
+        kids: list[Individual] = []
+        for i in range(0, len(parents), 2):
+            kids.extend(self._offspring(pop[parents[i]], pop[parents[i + 1]], rng))
+        return elites + kids[:n_kids]
 
     def _steady_state_generation(self, state: RunState) -> EvalStats:
         total = EvalStats()
@@ -294,12 +309,12 @@ class Evolution:
         """The final pick on the validation seeds (:class:`~ge.config.EvaluationSection`).
 
         Candidates: every generation's champion and the ``validation_top`` best of the last
-        population, one per phenotype. Each is evaluated on the validation seeds; the best of
-        them there (``validation_rule = "best"``), or the simplest within one standard error of
-        that best (``"one_se"``), becomes ``state.best`` (carrying its validation fitness).
-        Returns the candidates with their validation fitness, the pick first (empty without
-        validation). ``executor`` (default: the run's) evaluates them, e.g. on another flight
-        model.
+        population (of each island), one per phenotype. Each is evaluated on the validation
+        seeds; the best of them there (``validation_rule = "best"``), or the simplest within one
+        standard error of that best (``"one_se"``), becomes ``state.best`` (carrying its
+        validation fitness). Returns the candidates with their validation fitness, the pick
+        first (empty without validation). ``executor`` (default: the run's) evaluates them, e.g.
+        on another flight model.
         """
         state, e = self.state, self.config.evaluation
         seeds, tie_break = e.validation_seeds(), self.config.selection.tie_break
@@ -309,13 +324,16 @@ class Evolution:
         for ind in reversed(state.champions):
             if ind.valid:
                 candidates.setdefault(ind.phenotype, ind)
-        pop, best_of_last = state.population, set()
-        for i in rank_order([i.fitness for i in pop], tie_break):
-            if len(best_of_last) == e.validation_top:
-                break
-            if pop[i].valid:
-                best_of_last.add(pop[i].phenotype)
-                candidates.setdefault(pop[i].phenotype, pop[i])
+        islands = self.config.selection.islands
+        size = len(state.population) // islands
+        for pop in (state.population[k * size:(k + 1) * size] for k in range(islands)):
+            best_of_last: set[str] = set()
+            for i in rank_order([i.fitness for i in pop], tie_break):
+                if len(best_of_last) == e.validation_top:
+                    break
+                if pop[i].valid:
+                    best_of_last.add(pop[i].phenotype)
+                    candidates.setdefault(pop[i].phenotype, pop[i])
         evaluator = Evaluator(executor or self.executor, self.evaluator.measure, False)
         fits, _ = evaluator.evaluate(list(candidates), seeds, {})
         checked = [Individual(ind.genome, ind.phenotype, ind.used_codons, fit)
@@ -342,6 +360,11 @@ def final_order(fitnesses: Sequence[Fitness], rule: str, tie_break: Sequence[str
         pick = min(near, key=lambda i: tuple(fitnesses[i].get(name) for name in tie_break))
         order = [pick, *(i for i in order if i != pick)]
     return order
+
+
+def _fresh(ind: Individual) -> Individual:
+    """A copy of ``ind`` to be evaluated again (an elite or a migrant)."""
+    return Individual(ind.genome, ind.phenotype, ind.used_codons)
 
 
 def _better(a: Fitness, b: Fitness, tie_break: tuple[str, ...]) -> bool:

@@ -6,10 +6,12 @@ import pytest
 
 from ge.config import parse_config
 from ge.engine import Evolution
+from ge.errors import ConfigError
 from ge.evaluation import SerialExecutor
 from ge.executors.pool import PoolExecutor
 from ge.fitness import Fitness
 from ge.fitnesses.santafe import SantaFeFitness
+from ge.selection import rank_order
 
 
 def config(**tables):
@@ -293,3 +295,58 @@ def test_racing_flies_the_best_quarter_on_more_seeds_and_rotates_whole_blocks():
     best = max(state.population, key=lambda i: i.fitness.value)
     assert best.fitness.extra["n_seeds"] == 8  # selection's winners carry the long budget
     assert cfg.evaluation.last_seed(cfg.run.generations) == 8 * cfg.run.generations + 7
+
+
+def island_config(**selection):
+    return config(run={"generations": 8, "seed": 3},
+                  selection={"islands": 4, "migration_interval": 3, "migrants": 1, **selection})
+
+
+def test_one_island_is_the_plain_population():
+    plain = Evolution(config(), SantaFeFitness()).run()
+    one = Evolution(config(selection={"islands": 1, "migrants": 3}), SantaFeFitness()).run()
+    assert history(plain) == history(one)
+
+
+def test_islands_breed_apart_and_migrants_move_along_the_ring():
+    fit = SantaFeFitness()
+    evolution = Evolution(island_config(), fit)
+    evolution.start()
+    size, tie_break = 10, evolution.config.selection.tie_break
+    for generation in range(1, 9):
+        before = evolution.state.population
+        bests = []
+        for k in range(4):
+            island = before[k * size:(k + 1) * size]
+            bests.append(island[rank_order([i.fitness for i in island], tie_break)[0]])
+        evolution.step()
+        after = evolution.state.population
+        for k in range(4):
+            genomes = [i.genome for i in after[k * size:(k + 1) * size]]
+            arrived = bests[(k - 1) % 4].genome
+            if generation % 3 == 0:
+                assert genomes[-1] == arrived  # the previous island's best, last in the ring
+    assert history(evolution.state) == history(Evolution(island_config(), fit).run())
+    assert history(evolution.state) != history(Evolution(config(run={"generations": 8,
+                                                                     "seed": 3}), fit).run())
+
+
+def test_without_migrants_an_island_keeps_its_own_best():
+    fit = SantaFeFitness()
+    state = Evolution(island_config(migrants=0, elitism=1), fit).run()
+    islands = [state.population[k * 10:(k + 1) * 10] for k in range(4)]
+    # no genome crosses islands: each island's elite is bred from its own line, so at least
+    # two islands end with different best phenotypes on a deceptive ant
+    assert len({max(i, key=lambda x: x.fitness.value).phenotype for i in islands}) >= 2
+
+
+@pytest.mark.parametrize("selection, key", [
+    ({"islands": 3}, "islands"),
+    ({"islands": 4, "replacement": "steady_state"}, "islands"),
+    ({"islands": 4, "elitism": 10}, "elitism"),
+    ({"islands": 4, "migrants": 9, "elitism": 2}, "migrants"),
+    ({"islands": 4, "migration_interval": 0}, "migration_interval"),
+])
+def test_bad_island_settings_name_their_key(selection, key):
+    with pytest.raises(ConfigError, match=rf"\[selection\] {key}"):
+        config(selection=selection)
