@@ -49,7 +49,7 @@ from collections import Counter, OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import nullcontext
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -110,6 +110,32 @@ def load_entry(spec: str) -> Entry:
         text = tree.get("trimmed") or tree.get("pruned") or summary["best_phenotype"]
         return Entry(f"{path.name} (evolved)", text)
     return Entry(tree_path(spec).stem, load_tree(spec))
+
+
+class TreeListError(ValueError):
+    """A list of trees to compare that cannot be told apart."""
+
+
+def load_entries(specs: Sequence[str]) -> list[Entry]:
+    """:func:`load_entry` for each spec, named apart: entries that would share a name (run
+    folders ``a/seed1`` and ``b/seed1``) are named by as much of their path as tells them apart.
+    A spec given twice is a :class:`TreeListError`."""
+    twice = [spec for spec, n in Counter(specs).items() if n > 1]
+    if twice:
+        raise TreeListError(f"{twice[0]}: given twice in --trees")
+    entries = [load_entry(spec) for spec in specs]
+    counts = Counter(e.name for e in entries)
+    named = []
+    for entry, spec in zip(entries, specs, strict=True):
+        if counts[entry.name] > 1:
+            parts = Path(spec).resolve().parts
+            rivals = [Path(s).resolve().parts for s, e in zip(specs, entries, strict=True)
+                      if e.name == entry.name and s != spec]
+            k = next(k for k in range(2, len(parts) + 1)
+                     if all(r[-k:] != parts[-k:] for r in rivals))
+            entry = replace(entry, name=entry.name.replace(parts[-1], "/".join(parts[-k:]), 1))
+        named.append(entry)
+    return named
 
 
 def wilson(successes: int, n: int) -> tuple[float, float]:
@@ -439,8 +465,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         return _compare(args)
-    except (ScenarioError, FileNotFoundError, ModuleNotFoundError, bt.TreeSyntaxError,
-            bt.BindError, bt.TreeStructureError) as exc:
+    except (ScenarioError, FileNotFoundError, ModuleNotFoundError, TreeListError,
+            bt.TreeSyntaxError, bt.BindError, bt.TreeStructureError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 
@@ -459,7 +485,7 @@ def at_least(low: int) -> Callable[[str], int]:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    entries = [load_entry(t) for t in args.trees]
+    entries = load_entries(args.trees)
     for entry, spec in zip(entries, args.trees, strict=True):  # a bad tree fails here, not in
         if not entry.ppo:                                      # a worker
             bt.parse(entry.text, recon_env.vocabulary(), source=spec)

@@ -10,7 +10,16 @@ import pytest
 import bt
 import recon_env
 from baselines import list_trees, load_tree
-from baselines.compare import Entry, compare, load_entry, main, play, scenario_list, wilson
+from baselines.compare import (
+    Entry,
+    compare,
+    load_entries,
+    load_entry,
+    main,
+    play,
+    scenario_list,
+    wilson,
+)
 from recon_env.variants import scenario_variant
 from recon_env.world import OUTCOMES
 
@@ -137,6 +146,21 @@ def test_cli_writes_tables_and_reads_run_folders(tmp_path, capsys):
     assert "run1 (evolved)" in md and "| baseline | scenario1 |" in md
     assert (tmp_path / "out" / "compare.csv").read_text().startswith("tree,scenario")
     assert "written:" in capsys.readouterr().out
+
+
+def test_run_folders_of_the_same_name_are_named_apart(tmp_path, capsys):
+    specs = []
+    for arm, tree in (("lexicase", "climb"), ("kind_mean", "follow_route")):
+        run = tmp_path / arm / "gen:default~all" / "seed1"
+        run.mkdir(parents=True)
+        (run / "summary.json").write_text(json.dumps({"best_phenotype": tree}))
+        specs.append(str(run))
+    entries = load_entries(["baseline", *specs])
+    assert [e.name for e in entries] == ["baseline", "lexicase/gen:default~all/seed1 (evolved)",
+                                         "kind_mean/gen:default~all/seed1 (evolved)"]
+    assert [e.text for e in entries[1:]] == ["climb", "follow_route"]
+    assert main(["--trees", specs[0], "baseline", specs[0], "--scenarios", "scenario1"]) == 2
+    assert capsys.readouterr().err.strip() == f"error: {specs[0]}: given twice in --trees"
 
 
 def test_unknown_tree_is_a_clear_error():
