@@ -226,9 +226,9 @@ class Evolution:
 
     def _generational(self, state: RunState) -> EvalStats:
         sel = self.config.selection
-        size = len(state.population) // sel.islands
-        islands = [state.population[k * size:(k + 1) * size] for k in range(sel.islands)]
+        islands = split_islands(state.population, sel.islands)
         bred = [self._breed(island, state.rng) for island in islands]
+        size = len(islands[0])
         if sel.islands > 1 and sel.migrants and state.generation % sel.migration_interval == 0:
             for k, island in enumerate(islands):
                 best = rank_order([i.fitness for i in island], sel.tie_break)[: sel.migrants]
@@ -324,9 +324,7 @@ class Evolution:
         for ind in reversed(state.champions):
             if ind.valid:
                 candidates.setdefault(ind.phenotype, ind)
-        islands = self.config.selection.islands
-        size = len(state.population) // islands
-        for pop in (state.population[k * size:(k + 1) * size] for k in range(islands)):
+        for pop in split_islands(state.population, self.config.selection.islands):
             best_of_last: set[str] = set()
             for i in rank_order([i.fitness for i in pop], tie_break):
                 if len(best_of_last) == e.validation_top:
@@ -360,6 +358,12 @@ def final_order(fitnesses: Sequence[Fitness], rule: str, tie_break: Sequence[str
         pick = min(near, key=lambda i: tuple(fitnesses[i].get(name) for name in tie_break))
         order = [pick, *(i for i in order if i != pick)]
     return order
+
+
+def split_islands(population: list[Individual], islands: int) -> list[list[Individual]]:
+    """The population's islands: island ``k`` is the ``k``-th of ``islands`` equal slices."""
+    size = len(population) // islands
+    return [population[k * size:(k + 1) * size] for k in range(islands)]
 
 
 def _fresh(ind: Individual) -> Individual:

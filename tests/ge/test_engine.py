@@ -5,7 +5,7 @@ import pickle
 import pytest
 
 from ge.config import parse_config
-from ge.engine import Evolution
+from ge.engine import Evolution, split_islands
 from ge.errors import ConfigError
 from ge.evaluation import SerialExecutor
 from ge.executors.pool import PoolExecutor
@@ -312,18 +312,16 @@ def test_islands_breed_apart_and_migrants_move_along_the_ring():
     fit = SantaFeFitness()
     evolution = Evolution(island_config(), fit)
     evolution.start()
-    size, tie_break = 10, evolution.config.selection.tie_break
+    tie_break = evolution.config.selection.tie_break
     for generation in range(1, 9):
-        before = evolution.state.population
-        bests = []
-        for k in range(4):
-            island = before[k * size:(k + 1) * size]
-            bests.append(island[rank_order([i.fitness for i in island], tie_break)[0]])
+        bests = [island[rank_order([i.fitness for i in island], tie_break)[0]]
+                 for island in split_islands(evolution.state.population, 4)]
         evolution.step()
-        after = evolution.state.population
-        for k in range(4):
-            genomes = [i.genome for i in after[k * size:(k + 1) * size]]
+        for k, island in enumerate(split_islands(evolution.state.population, 4)):
+            assert len(island) == 10
+            genomes = [i.genome for i in island]
             arrived = bests[(k - 1) % 4].genome
+            assert genomes[0] == bests[k].genome  # each island keeps its own elite first
             if generation % 3 == 0:
                 assert genomes[-1] == arrived  # the previous island's best, last in the ring
     assert history(evolution.state) == history(Evolution(island_config(), fit).run())
@@ -331,13 +329,19 @@ def test_islands_breed_apart_and_migrants_move_along_the_ring():
                                                                      "seed": 3}), fit).run())
 
 
-def test_without_migrants_an_island_keeps_its_own_best():
-    fit = SantaFeFitness()
-    state = Evolution(island_config(migrants=0, elitism=1), fit).run()
-    islands = [state.population[k * 10:(k + 1) * 10] for k in range(4)]
-    # no genome crosses islands: each island's elite is bred from its own line, so at least
-    # two islands end with different best phenotypes on a deceptive ant
-    assert len({max(i, key=lambda x: x.fitness.value).phenotype for i in islands}) >= 2
+def test_parents_are_chosen_from_their_own_island_only():
+    evolution = Evolution(island_config(), SantaFeFitness())
+    evolution.start()
+    seen, select = [], evolution._select
+
+    def watched(pop, n, rng):
+        seen.append([id(i) for i in pop])
+        return select(pop, n, rng)
+
+    evolution._select = watched
+    islands = [[id(i) for i in island] for island in split_islands(evolution.state.population, 4)]
+    evolution.step()
+    assert seen == islands  # one selection per island, over exactly that island
 
 
 @pytest.mark.parametrize("selection, key", [
