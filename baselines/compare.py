@@ -118,22 +118,25 @@ class TreeListError(ValueError):
 
 def load_entries(specs: Sequence[str]) -> list[Entry]:
     """:func:`load_entry` for each spec, named apart: entries that would share a name (run
-    folders ``a/seed1`` and ``b/seed1``) are named by as much of their path as tells them apart.
-    A spec given twice is a :class:`TreeListError`."""
-    twice = [spec for spec, n in Counter(specs).items() if n > 1]
+    folders ``a/seed1`` and ``b/seed1``, tree files ``a/pick.bt`` and ``b/pick.bt``) are named
+    by as much of their path as tells them apart. One tree given twice (the same name or path)
+    is a :class:`TreeListError`."""
+    where = [Path(s).resolve() if Path(s).exists() else Path(s) for s in specs]
+    twice = [specs[i] for i, w in enumerate(where) if w in where[:i]]
     if twice:
         raise TreeListError(f"{twice[0]}: given twice in --trees")
     entries = [load_entry(spec) for spec in specs]
     counts = Counter(e.name for e in entries)
     named = []
-    for entry, spec in zip(entries, specs, strict=True):
+    for entry, path in zip(entries, where, strict=True):
         if counts[entry.name] > 1:
-            parts = Path(spec).resolve().parts
-            rivals = [Path(s).resolve().parts for s, e in zip(specs, entries, strict=True)
-                      if e.name == entry.name and s != spec]
-            k = next(k for k in range(2, len(parts) + 1)
-                     if all(r[-k:] != parts[-k:] for r in rivals))
-            entry = replace(entry, name=entry.name.replace(parts[-1], "/".join(parts[-k:]), 1))
+            rivals = [w.parts for w, e in zip(where, entries, strict=True)
+                      if e.name == entry.name and w != path]
+            k = next((k for k in range(1, len(path.parts) + 1)
+                      if all(r[-k:] != path.parts[-k:] for r in rivals)), len(path.parts))
+            kind = entry.name.partition(" (")[2]  # "evolved)", "PPO)" or empty for a tree file
+            label = "/".join(path.parts[-k:])
+            entry = replace(entry, name=f"{label} ({kind}" if kind else label)
         named.append(entry)
     return named
 

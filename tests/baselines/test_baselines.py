@@ -159,8 +159,17 @@ def test_run_folders_of_the_same_name_are_named_apart(tmp_path, capsys):
     assert [e.name for e in entries] == ["baseline", "lexicase/gen:default~all/seed1 (evolved)",
                                          "kind_mean/gen:default~all/seed1 (evolved)"]
     assert [e.text for e in entries[1:]] == ["climb", "follow_route"]
+    files = []
+    for arm in ("a", "b"):
+        (tmp_path / arm).mkdir()
+        files.append(tmp_path / arm / "pick.bt")
+        files[-1].write_text("climb\n")
+    assert [e.name for e in load_entries([str(f) for f in files])] == ["a/pick.bt", "b/pick.bt"]
     assert main(["--trees", specs[0], "baseline", specs[0], "--scenarios", "scenario1"]) == 2
     assert capsys.readouterr().err.strip() == f"error: {specs[0]}: given twice in --trees"
+    same = str(tmp_path / "lexicase" / "." / "gen:default~all" / "seed1")
+    assert main(["--trees", specs[0], same, "--scenarios", "scenario1"]) == 2
+    assert capsys.readouterr().err.strip() == f"error: {same}: given twice in --trees"
 
 
 def test_unknown_tree_is_a_clear_error():

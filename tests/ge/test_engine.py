@@ -302,9 +302,10 @@ def island_config(**selection):
                   selection={"islands": 4, "migration_interval": 3, "migrants": 1, **selection})
 
 
-def test_one_island_is_the_plain_population():
+def test_one_island_never_migrates_and_is_the_plain_population():
     plain = Evolution(config(), SantaFeFitness()).run()
-    one = Evolution(config(selection={"islands": 1, "migrants": 3}), SantaFeFitness()).run()
+    one = Evolution(config(selection={"islands": 1, "migrants": 3, "migration_interval": 1}),
+                    SantaFeFitness()).run()
     assert history(plain) == history(one)
 
 
