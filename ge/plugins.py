@@ -5,7 +5,8 @@ project registers ``rollout``/``recon``, ``santafe`` and ``gym`` in pyproject.to
 of yours can register more) or an import path ``"module:attribute"``. The attribute is a
 plugin: an object with ``build(cfg) -> FitnessFunction`` and, optionally, ``check(cfg)``, which
 validates ``cfg.fitness.settings`` without building anything and raises
-:class:`~ge.errors.ConfigError` naming the file and key; or a plain function
+:class:`~ge.errors.ConfigError` naming the file and key, and ``pick_keys`` (the settings that
+change only the final pick, so ``--reuse`` can pick again without evolving); or a plain function
 ``make(cfg) -> FitnessFunction``. ``build`` builds what the fitness needs (an env, a scenario),
 so that a wrong name fails before generation 0.
 
@@ -65,6 +66,12 @@ def check_fitness(cfg: RunConfig) -> None:
     check = getattr(plugin, "check", None)
     if check is not None:
         check(cfg)
+
+
+def pick_keys(cfg: RunConfig) -> tuple[str, ...]:
+    """The ``[fitness]`` settings of the config's plugin that change only the final pick."""
+    return tuple(getattr(load_plugin(cfg.fitness.kind, f"{cfg.path}: [fitness] kind"),
+                         "pick_keys", ()))
 
 
 def build_fitness(cfg: RunConfig) -> FitnessFunction:

@@ -39,7 +39,7 @@ from ge.executors import build_executor
 from ge.fitness import FitnessFunction
 from ge.grammar import Grammar, load_grammar
 from ge.plot import plot_history
-from ge.plugins import build_fitness
+from ge.plugins import build_fitness, pick_keys
 from ge.stats import RunLog
 
 
@@ -146,15 +146,14 @@ def _run(cfg: RunConfig, claimed: runfolder.Claim, grammar: Grammar, fitness: Fi
         state = evolution.run(on_generation)
         checkpoints.flush()
         validation_fitness = build_validation_fitness(cfg, fitness)
-        if validation_fitness is None:
-            validated = evolution.validate()
-        else:
-            validator = build_executor(cfg, validation_fitness)
-            try:
-                validated = evolution.validate(validator)
-            finally:
+        validator = executor if validation_fitness is None else \
+            build_executor(cfg, validation_fitness)
+        try:
+            validated = evolution.validate(validator)
+            summary = _summary(cfg, state, validation_fitness or fitness, validated, validator)
+        finally:
+            if validator is not executor:
                 validator.close()
-        summary = _summary(cfg, state, fitness, validated, executor)
     except KeyboardInterrupt:
         checkpoints.flush()
         raise
@@ -177,6 +176,8 @@ def _short(x: float | None) -> str:
 
 def _summary(cfg: RunConfig, state: RunState, fitness: FitnessFunction,
              validated: list[Individual], executor: Executor) -> dict[str, Any]:
+    """The run's summary; ``fitness`` (with ``executor``, holding it) is the one the pick was
+    validated with, which describes and trims the tree on the pick's episodes."""
     best = state.best
     seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(state.generation)
     history = state.history
@@ -230,8 +231,10 @@ def describe_run(out: str | Path, trim: bool = True) -> dict[str, Any]:
     if not hasattr(fitness, "with_trim") or summary["best_phenotype"] is None:
         raise ValueError(f"{summary_file}: only a run with a best tree whose fitness describes "
                          "trees (the recon rollout fitness) can be described")
+    seeds = cfg.evaluation.validation_seeds()
+    fitness = (build_validation_fitness(cfg, fitness) if seeds else None) or fitness
     fitness = fitness.with_trim(trim)
-    seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(summary["generations"])
+    seeds = seeds or cfg.evaluation.seeds(summary["generations"])
     executor = build_executor(cfg, fitness)
     try:
         summary["tree"] = fitness.describe(summary["best_phenotype"], seeds, executor)
@@ -255,12 +258,17 @@ def _evolution_part(cfg: RunConfig) -> RunConfig:
     run = dataclasses.replace(cfg.run, **{k: getattr(RunSection, k) for k in _PLUMBING})
     evaluation = dataclasses.replace(
         cfg.evaluation, **{k: getattr(EvaluationSection, k) for k in _PICK_KEYS})
-    return dataclasses.replace(cfg, path="", run=run, evaluation=evaluation,
+    picking = pick_keys(cfg)
+    fitness = dataclasses.replace(cfg.fitness, settings={
+        k: v for k, v in cfg.fitness.settings.items() if k not in picking})
+    return dataclasses.replace(cfg, path="", run=run, evaluation=evaluation, fitness=fitness,
                                grammar=dataclasses.replace(cfg.grammar, file=text))
 
 
 def _pick_part(cfg: RunConfig) -> tuple[Any, ...]:
-    return tuple(getattr(cfg.evaluation, k) for k in _PICK_KEYS)
+    picking = pick_keys(cfg)
+    return (tuple(getattr(cfg.evaluation, k) for k in _PICK_KEYS),
+            {k: v for k, v in cfg.fitness.settings.items() if k in picking})
 
 
 def reuse_run(cfg: RunConfig, progress: bool = False) -> dict[str, Any]:

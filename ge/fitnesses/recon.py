@@ -63,6 +63,8 @@ EPISODE_LOOPS = ("auto", "gym")  # auto: the compiled runner wherever it can fly
 class RolloutFitness(EpisodeFitness):
     """Mean mission score of a BT phenotype over scenarios x evaluation seeds."""
 
+    validation_scenarios: tuple[str, ...] = ()  # the final pick's scenarios; empty: scenarios
+
     def __init__(
         self,
         env_id: str = "Recon-v0",
@@ -104,6 +106,7 @@ class RolloutFitness(EpisodeFitness):
                           s.episode_loop, s.objective)
         fitness.test_seeds = tuple(range(s.test_seed, s.test_seed + s.test_episodes))
         fitness.objective = s.objective
+        fitness.validation_scenarios = tuple(s.validation_scenarios)
         return fitness
 
     def on_flight_model(self, flight_model: str) -> RolloutFitness:
@@ -117,10 +120,13 @@ class RolloutFitness(EpisodeFitness):
         return self.on_flight_model(self.refine_flight_model)
 
     def validating(self) -> RolloutFitness | None:
-        """The version the final pick is validated with: on ``validation_flight_model`` (None:
-        this one)."""
-        return self.on_flight_model(self.validation_flight_model) \
-            if self.validation_flight_model else None
+        """The version the final pick is validated and trimmed with: on
+        ``validation_flight_model`` and ``validation_scenarios`` (None: this one)."""
+        if not (self.validation_flight_model or self.validation_scenarios):
+            return None
+        other = self.on_flight_model(self.validation_flight_model or self.flight_model)
+        other.scenarios = self.validation_scenarios or self.scenarios
+        return other
 
     @property
     def fidelities(self) -> tuple[str, str]:
@@ -129,7 +135,10 @@ class RolloutFitness(EpisodeFitness):
 
     @property
     def validation_note(self) -> str:
-        return f" ({self.validation_flight_model})" if self.validation_flight_model else ""
+        """What the validation flies that training does not, for the summary."""
+        parts = [", ".join(self.validation_scenarios)] if self.validation_scenarios else []
+        parts += [self.validation_flight_model] if self.validation_flight_model else []
+        return f" ({'; '.join(parts)})" if parts else ""
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
@@ -294,6 +303,7 @@ class ReconSettings:
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     refine_flight_model: str = "jsbsim"  # flight model of [evaluation] refine_top
     validation_flight_model: str = ""  # the final pick's validation; empty: flight_model
+    validation_scenarios: tuple[str, ...] = ()  # the final pick's validation; empty: scenarios
     team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
     trim: bool = True  # the final tree: drop nodes while it scores no worse (describe)
@@ -325,6 +335,8 @@ def _check_within(cfg: RunConfig, key: str, seeds: Sequence[int], allowed: range
 class ReconPlugin:
     """Checks the ``[fitness]`` settings and builds the rollout fitness."""
 
+    pick_keys = ("validation_flight_model", "validation_scenarios")  # change only the pick
+
     def check(self, cfg: RunConfig) -> None:
         from recon_env.flight import FLIGHT_MODELS
         from recon_env.scenario import ScenarioError, load_scenario
@@ -344,16 +356,21 @@ class ReconPlugin:
             value = getattr(s, key)
             check(value in FLIGHT_MODELS or (key == "validation_flight_model" and not value),
                   p, f"[fitness] {key}", f"one of {list(FLIGHT_MODELS)}", value)
-        for name in s.scenarios:  # a family is checked by its member 0
-            try:
-                load_scenario(family_member(name, 0))
-            except ScenarioError as exc:
-                raise ConfigError(f"{p}: [fitness] scenarios: {exc}") from exc
-        families = [name for name in s.scenarios if name.endswith(FAMILY)]
+        for key in ("scenarios", "validation_scenarios"):
+            for name in getattr(s, key):  # a family is checked by its member 0
+                try:
+                    load_scenario(family_member(name, 0))
+                except ScenarioError as exc:
+                    raise ConfigError(f"{p}: [fitness] {key}: {exc}") from exc
+        check(not s.validation_scenarios or e.validation_episodes > 0, p,
+              "[fitness] validation_scenarios", "empty without [evaluation] validation_episodes",
+              list(s.validation_scenarios))
+        listed = (*s.scenarios, *s.validation_scenarios)
+        families = [name for name in listed if name.endswith(FAMILY)]
         generated = [name for name in families if name.startswith(GENERATED)]
         check(not generated or len(generated) == len(families), p, "[fitness] scenarios",
-              "variant families (NAME~*) or generator families (gen:PRESET~*), not both",
-              families)
+              "variant families (NAME~*) or generator families (gen:PRESET~*), not both (with "
+              "validation_scenarios)", families)
         last = e.last_seed(cfg.run.generations)
         if generated:  # the draw number is the seed: each use keeps to its range of draws
             _check_within(cfg, "[evaluation] seed", range(e.seed, last + 1), GENERATOR_TRAIN,
