@@ -30,6 +30,8 @@ PACKAGE_DIR = Path(__file__).parent
 MAX_COUNT = 1_000_000  # population and generations beyond this are a typo, not a run
 MAX_CODON = 2**31 - 1  # codons are drawn as 32-bit ints
 VALIDATION_RULES = ("best", "one_se")  # [evaluation] validation_rule
+# Field metadata: added after runs were hashed; ge.run.config_hash leaves it out at its default.
+ADDED = {"added": True}
 
 
 @dataclass(frozen=True)
@@ -86,9 +88,9 @@ class SelectionSection:
     elitism: int = 1
     replacement: str = "generational"
     tie_break: tuple[str, ...] = TIE_BREAKS
-    islands: int = 1
-    migration_interval: int = 10
-    migrants: int = 1
+    islands: int = field(default=1, metadata=ADDED)
+    migration_interval: int = field(default=10, metadata=ADDED)
+    migrants: int = field(default=1, metadata=ADDED)
 
 
 @dataclass(frozen=True)

@@ -98,17 +98,32 @@ def run_evolution(
     if resume is None:
         claimed = runfolder.claim(out, digest, overwrite)
     else:
-        claimed = runfolder.resume(out, resume.run_id, resume.config_hash or digest, digest)
+        claimed = runfolder.resume(out, resume.run_id, resume.config_hash or digest, digest,
+                                   also=(config_hash(cfg, canonical=False),))
     with claimed:
         return _run(cfg, claimed, grammar, fitness, executor, progress, resume)
 
 
-def config_hash(cfg: RunConfig) -> str:
+def config_hash(cfg: RunConfig, canonical: bool = True) -> str:
     """The hash of the config fields that change a run's course (not where it runs or writes,
-    how its final pick is made, or how many generations it goes on for)."""
+    how its final pick is made, or how many generations it goes on for). Fields added since
+    runs were first hashed count only away from their defaults (:func:`_canonical`), so a run
+    keeps its hash across versions; ``canonical=False`` gives the hash of the versions that
+    counted every field."""
     part = _evolution_part(cfg)
     part = dataclasses.replace(part, run=dataclasses.replace(part.run, generations=0))
-    return hashlib.sha256(repr(part).encode()).hexdigest()[:16]
+    text = _canonical(part) if canonical else repr(part)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _canonical(obj: Any) -> str:
+    """``repr(obj)`` without the dataclass fields marked :data:`ge.config.ADDED` that hold
+    their defaults."""
+    if not dataclasses.is_dataclass(obj) or isinstance(obj, type):
+        return repr(obj)
+    shown = (f"{f.name}={_canonical(getattr(obj, f.name))}" for f in dataclasses.fields(obj)
+             if f.repr and not (f.metadata.get("added") and getattr(obj, f.name) == f.default))
+    return f"{type(obj).__qualname__}({', '.join(shown)})"
 
 
 def _run(cfg: RunConfig, claimed: runfolder.Claim, grammar: Grammar, fitness: FitnessFunction,
@@ -291,7 +306,7 @@ def reuse_run(cfg: RunConfig, progress: bool = False) -> dict[str, Any]:
     result = run_evolution(cfg, progress=progress, resume=checkpoint)
     # the newest checkpoint now carries the new pick, so reusing again reads the summary
     save_checkpoint(checkpoint_folder(out), encode(cfg, result.state, checkpoint.run_id or "",
-                                                   checkpoint.config_hash or ""),
+                                                   config_hash(cfg)),
                     result.state.generation)
     return result.summary
 

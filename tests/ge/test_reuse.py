@@ -87,3 +87,43 @@ def test_the_grammar_counts_by_its_text_not_its_place(tmp_path, finished, monkey
     moved.write_text(open(recon).read() + "\n<unused> ::= sensor_wide\n")
     with pytest.raises(ValueError, match="evolved from another config"):
         reuse_run(config(finished, f'grammar.file="{moved}"'))
+
+
+def test_new_validation_scenarios_pick_again_without_evolving(tmp_path, finished):
+    out = copy_run(finished, tmp_path / "copy")
+    wider = 'fitness.validation_scenarios=["scenario1", "scenario2"]'
+    picked_again = reuse_run(config(out, wider))
+    assert picked_again["selected_on"] == "validation seeds 900-901 (scenario1, scenario2)"
+    fresh = run_evolution(config(tmp_path / "fresh", wider))
+    timing = {"wall_time"}
+    assert ({k: v for k, v in picked_again.items() if k not in timing}
+            == {k: v for k, v in fresh.summary.items() if k not in timing})
+    assert fresh.summary["validation"] != json.loads(
+        (finished / "summary.json").read_text())["validation"]  # flown on both scenarios
+    pick = fresh.summary["validation"][0]["fitness"]  # the trim flies the pick's episodes
+    assert fresh.summary["tree"]["pruned_fitness"].startswith(f"{pick:.4f} ")
+    assert fresh.summary["tree"]["success on unseen seeds"].endswith("of 40")  # 20 per scenario
+
+
+def test_a_run_hashed_by_the_versions_that_counted_every_field_resumes(tmp_path, finished):
+    out = copy_run(finished, tmp_path / "copy")
+    cfg = config(out, "evaluation.validation_episodes=3")
+    old = ge.run.config_hash(cfg, canonical=False)
+    assert old != ge.run.config_hash(cfg)  # the islands keys at their defaults count there
+    run_id = json.loads((out / "run.json").read_text())["run_id"]
+    (out / "run.json").write_text(json.dumps({"run_id": run_id, "config_hash": old}))
+    checkpoint = latest_checkpoint(out)
+    checkpoint.config_hash = old
+    ge.run.run_evolution(cfg, resume=checkpoint)  # not refused
+    assert json.loads((out / "run.json").read_text())["config_hash"] == ge.run.config_hash(cfg)
+
+
+def test_fields_added_later_count_in_the_hash_only_away_from_their_defaults():
+    cfg = config("out")
+    part = ge.run._evolution_part(cfg)
+    plain = repr(part).replace(", islands=1, migration_interval=10, migrants=1", "")
+    assert "islands" not in plain and ge.run._canonical(part) == plain  # the old versions' text
+    islands = config("out", "selection.islands=2")
+    assert "tie_break=('complexity', 'depth'), islands=2)" in ge.run._canonical(
+        ge.run._evolution_part(islands))  # the other added fields are at their defaults
+    assert ge.run.config_hash(islands) != ge.run.config_hash(cfg)

@@ -194,3 +194,31 @@ def test_validation_flight_model_builds_the_same_fitness_on_that_model():
     with pytest.raises(ConfigError, match="unknown key 'validation_flight_model'"):
         parse_config({"grammar": {"file": "santafe"}, "fitness": {"kind": "santafe"},
                       "evaluation": {"validation_flight_model": "jsbsim"}}, "ant.toml")
+
+
+def test_validation_scenarios_are_flown_by_the_pick_and_checked_like_the_training_ones():
+    from ge.config import ConfigError
+    from ge.plugins import build_fitness
+    from ge.run import build_validation_fitness
+
+    def cfg(**fitness):
+        return parse_config({"grammar": {"file": "recon"}, "fitness": {
+            "kind": "rollout", "scenarios": ["gen:default~*"], **fitness},
+            "evaluation": {"episodes": 1, "validation_episodes": 3,
+                           "validation_seed": 1_000_000}}, "v.toml")
+
+    wide = cfg(validation_scenarios=["gen:default~*", "gen:hard~*"])
+    validation = build_validation_fitness(wide, build_fitness(wide))
+    assert validation.scenarios == ("gen:default~*", "gen:hard~*")
+    assert validation.flight_model == "kinematic"
+    assert validation.validation_note == " (gen:default~*, gen:hard~*)"
+    assert [s for s, _ in validation.cases((1_000_000,))] == [
+        "gen:default~1000000", "gen:hard~1000000"]
+    with pytest.raises(ConfigError, match=r"v.toml: \[fitness\] validation_scenarios: .*nowhere"):
+        cfg(validation_scenarios=["gen:nowhere~*"])
+    with pytest.raises(ConfigError, match="not both"):
+        cfg(validation_scenarios=["scenario1~*"])
+    with pytest.raises(ConfigError, match="validation_scenarios must be empty without"):
+        parse_config({"grammar": {"file": "recon"}, "fitness": {
+            "kind": "rollout", "scenarios": ["scenario1"], "validation_scenarios": ["scenario2"]},
+            "evaluation": {"episodes": 1}}, "v.toml")
