@@ -6,7 +6,8 @@ its ``generations.jsonl``), so plots of old runs can be made again. ``python -m 
 
 ``--executor serial|process|ray`` and ``--ray-address auto`` choose where evaluations run;
 ``python -m ge evolve --resume DIR`` continues the run whose output folder is DIR from its
-newest intact checkpoint (with the checkpoint's config; only the executor may be changed).
+newest intact checkpoint (with the checkpoint's config; only the executor may be changed, and
+``--generations N`` goes on to N generations, past the run's planned end).
 Ctrl-C writes a checkpoint (when a generation has finished) and exits with code 130. An output
 folder that holds a run is refused unless ``--overwrite``; a folder another run is using is
 refused while its lock is live (``ge.runfolder``).
@@ -134,7 +135,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _plot(args.runs, args.out)
     if args.command == "describe":
         return _describe(args.run, not args.no_trim)
-    fixed = [f"--{k}" for k in ("seed", "out", "generations") if getattr(args, k) is not None]
+    fixed = [f"--{k}" for k in ("seed", "out") if getattr(args, k) is not None]
     if args.resume and fixed:
         parser.error(f"--resume continues with the checkpoint's config; drop {', '.join(fixed)}")
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
@@ -143,7 +144,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.resume:
             resume = latest_checkpoint(args.resume)
-            cfg = resume.config.with_overrides(out=args.resume, **where)
+            done = resume.state.generation
+            if args.generations is not None and args.generations < done:
+                raise GEError(f"{args.resume}: --generations {args.generations} is below the "
+                              f"{done} generations the checkpoint has run")
+            cfg = resume.config.with_overrides(out=args.resume, generations=args.generations,
+                                               **where)
         else:
             cfg = load_config(args.config).with_overrides(
                 seed=args.seed, out=args.out, generations=args.generations,

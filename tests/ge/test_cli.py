@@ -145,3 +145,23 @@ def test_a_bad_grammar_fails_before_the_folder_is_touched(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "bad.bnf" in err and "generations" not in err  # no progress bar was started
     assert not out.exists()
+
+
+def test_a_finished_run_goes_on_to_more_generations_as_if_planned(tmp_path, capsys):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(CONFIG)
+    out, straight = tmp_path / "out", tmp_path / "straight"
+    assert main(["evolve", "--config", str(cfg), "--out", str(out), "--quiet"]) == 0
+    assert main(["evolve", "--resume", str(out), "--generations", "2", "--quiet"]) == 2
+    assert "--generations 2 is below the 3 generations" in capsys.readouterr().err
+    assert main(["evolve", "--resume", str(out), "--generations", "5", "--quiet"]) == 0
+    assert main(["evolve", "--config", str(cfg), "--out", str(straight), "--generations", "5",
+                 "--quiet"]) == 0
+
+    def log(run):
+        return [{k: v for k, v in json.loads(x).items() if k != "wall_time"}
+                for x in (run / "generations.jsonl").read_text().splitlines()]
+
+    assert [r["generation"] for r in log(out)] == list(range(6))
+    assert log(out) == log(straight)
+    assert json.loads((out / "summary.json").read_text())["generations"] == 5
