@@ -12,8 +12,10 @@ best of generation 0, so it was not in generation 0), *success found after gen 0
 success rate on unseen seeds of the tree users get (trimmed, else pruned, else as evolved) and
 its nodes. ``--set section.key=value`` overrides the config; ``--reuse`` reads the runs already
 finished in ``OUT``, picking a run's tree again when the config's validation changed
-(``ge.run.reuse_run``). A variant family ``scenario1~*`` has the folder ``scenario1~all``. The
-table goes to stdout and to ``OUT/table.md``, the per-run records to ``OUT/runs.json``.
+(``ge.run.reuse_run``). ``--scenarios`` runs one experiment per scenario, each trained on that
+scenario alone, in the folder ``OUT/SCENARIO`` (a variant family ``scenario1~*``:
+``scenario1~all``); without it the config's own scenarios are trained on, in ``OUT/recon``.
+The table goes to stdout and to ``OUT/table.md``, the per-run records to ``OUT/runs.json``.
 """
 
 from __future__ import annotations
@@ -62,7 +64,7 @@ def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str 
         check = RolloutFitness.from_settings(settings(cfg))(flown, tuple(test_seeds))
         unseen, flown_complexity = check.extra["success_rate"], check.extra["complexity"]
     return {
-        "scenario": scenario or "-",
+        "scenario": scenario or (" ".join(settings(cfg).scenarios) if is_recon(cfg) else "-"),
         "seed": seed,
         "best_fitness": summary["best_fitness"],
         "best_success": extra.get("success_rate", 0.0) >= 1.0,
@@ -124,7 +126,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("kind", choices=["recon", "santafe"])
     parser.add_argument("--config", required=True)
     parser.add_argument("--seeds", type=int, default=10, help="runs per scenario (seeds 1..N)")
-    parser.add_argument("--scenarios", nargs="*", default=None)
+    parser.add_argument("--scenarios", nargs="*", default=None,
+                        help="recon: one experiment per scenario, each trained on it alone "
+                             "(default: one experiment on the config's own scenarios)")
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--out", default="runs/experiments")
     parser.add_argument("--test-seeds", type=int, nargs="*", default=list(range(1000, 1005)),
@@ -136,8 +140,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--overwrite", action="store_true",
                         help="evolve again into run folders that hold runs (replacing them)")
     args = parser.parse_args(argv)
-    scenarios = (args.scenarios or ["scenario1", "scenario2", "scenario3"]
-                 if args.kind == "recon" else [None])
+    scenarios = args.scenarios or [None]  # None: the config's own scenarios
     assignments = tuple(args.assignments)
     try:
         load_config(args.config, assignments)  # fail fast on a bad config

@@ -1,5 +1,7 @@
 """The experiment table's columns count what they say."""
 
+import json
+
 import bt
 from ge.experiments import one_run, table
 
@@ -43,3 +45,17 @@ def test_a_reused_run_gives_the_record_of_the_run_that_made_it(tmp_path, monkeyp
 
     monkeypatch.setattr(ge.experiments, "run_evolution", no_evolution)
     assert one_run(*args, reuse=True) == first
+
+
+def test_without_scenarios_the_configs_own_are_trained_on(tmp_path):
+    from ge.experiments import main
+
+    quick = ["--set", "run.population=8", "--set", "run.generations=1",
+             "--set", "evaluation.validation_episodes=2",
+             "--set", 'fitness.scenarios=["scenario2"]']
+    assert main(["recon", "--config", "ge/configs/quickstart.toml", "--seeds", "1",
+                 "--out", str(tmp_path), "--test-seeds", *quick]) == 0
+    (record,) = json.loads((tmp_path / "runs.json").read_text())
+    assert record["scenario"] == "scenario2"
+    summary = json.loads((tmp_path / "recon" / "seed1" / "summary.json").read_text())
+    assert summary["best_phenotype"] is not None
