@@ -16,6 +16,8 @@ finished in ``OUT``, picking a run's tree again when the config's validation cha
 scenario alone, in the folder ``OUT/SCENARIO`` (a variant family ``scenario1~*``:
 ``scenario1~all``); without it the config's own scenarios are trained on, in ``OUT/recon``.
 The table goes to stdout and to ``OUT/table.md``, the per-run records to ``OUT/runs.json``.
+Killing the experiment (Ctrl-C or SIGTERM) ends its workers' evolutions too; each can be
+resumed from its last checkpoint.
 """
 
 from __future__ import annotations
@@ -23,8 +25,11 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing
+import os
 import statistics
 import sys
+import threading
+import time
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
@@ -35,6 +40,18 @@ from ge.config import load_config
 from ge.errors import GEError
 from ge.fitnesses.recon import RolloutFitness, is_recon, settings
 from ge.run import reuse_run, run_evolution
+
+
+def exit_with(parent: int) -> None:
+    """Pool initializer: end this worker once the experiment process ``parent`` is gone, so a
+    SIGTERM to it (which the workers do not get) does not leave whole evolutions running and
+    holding their folders (their checkpoints are atomic: such runs can be resumed)."""
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
 def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str | None,
@@ -154,7 +171,8 @@ def main(argv: Sequence[str] | None = None) -> int:
              args.reuse, args.overwrite)
             for scenario in scenarios for seed in range(1, args.seeds + 1)]
     records = []
-    with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=exit_with, initargs=(os.getpid(),)) as pool:
         for record in pool.map(one_run, *zip(*jobs, strict=True)):
             records.append(record)
             print(f"{record['scenario']} seed {record['seed']}: best {record['best_fitness']:.3f}"

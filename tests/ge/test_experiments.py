@@ -59,3 +59,36 @@ def test_without_scenarios_the_configs_own_are_trained_on(tmp_path):
     assert record["scenario"] == "scenario2"
     summary = json.loads((tmp_path / "recon" / "seed1" / "summary.json").read_text())
     assert summary["best_phenotype"] is not None
+
+
+def test_the_workers_end_when_the_experiment_is_killed(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import psutil
+
+    config = tmp_path / "long.toml"
+    config.write_text('[run]\nseed = 1\npopulation = 30\ngenerations = 100000\n'
+                      '[grammar]\nfile = "santafe"\n[init]\nmax_size = 20\nmax_depth = 8\n'
+                      '[fitness]\nkind = "santafe"\n')
+    parent = subprocess.Popen([sys.executable, "-m", "ge.experiments", "santafe", "--config",
+                               str(config), "--seeds", "1", "--out", str(tmp_path / "out")])
+    workers = []
+    try:
+        run = tmp_path / "out" / "santafe" / "seed1" / "generations.jsonl"
+        deadline = time.monotonic() + 120
+        while not run.is_file() and time.monotonic() < deadline:  # a worker is evolving
+            time.sleep(0.2)
+        workers = psutil.Process(parent.pid).children(recursive=True)
+        assert run.is_file() and workers
+        parent.send_signal(signal.SIGTERM)
+        parent.wait(timeout=30)
+        _, alive = psutil.wait_procs(workers, timeout=30)
+        assert not alive
+    finally:
+        parent.kill()
+        for worker in workers:  # only when the test fails: never leave an evolution running
+            if worker.is_running():
+                worker.kill()
