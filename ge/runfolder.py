@@ -113,8 +113,9 @@ def claim(out: str | Path, config_hash: str, overwrite: bool = False) -> Claim:
 def resume(out: str | Path, run_id: str | None, checkpoint_hash: str,
            config_hash: str, also: tuple[str, ...] = ()) -> Claim:
     """Continue the run in ``out`` from a checkpoint carrying ``run_id`` and
-    ``checkpoint_hash``, with a config whose hash is ``config_hash`` (or, by an older version's
-    hashing, one of ``also``: ``run.json`` then takes ``config_hash``). A checkpoint of another
+    ``checkpoint_hash``, with a config whose hash is ``config_hash``; the folder's and the
+    checkpoint's hash may also be one of ``also`` (the config's hash by older versions), and
+    ``run.json`` then takes ``config_hash``. A checkpoint of another
     run, or a config that would change the run's course, is refused. A folder and checkpoint
     from before run ids (neither has one) are adopted under a new id."""
     out = Path(out)
@@ -138,10 +139,11 @@ def resume(out: str | Path, run_id: str | None, checkpoint_hash: str,
             raise RunFolderError(f"{out}: the checkpoint belongs to another run (run "
                                  f"{run_id or 'without an id'}; this folder's run is "
                                  f"{own.get('run_id')}); refusing it")
-        if not own.get("config_hash") == checkpoint_hash in (config_hash, *also):
+        hashes = (config_hash, *also)  # the config's hash, and its hash by older versions
+        if own.get("config_hash") not in hashes or checkpoint_hash not in hashes:
             raise RunFolderError(f"{out}: the config differs from the run's in fields that "
                                  f"change its course; refusing to resume with it")
-        if checkpoint_hash != config_hash:
+        if own.get("config_hash") != config_hash:
             (out / RUN_ID).write_text(json.dumps({"run_id": run_id,
                                                   "config_hash": config_hash}) + "\n")
     except BaseException:

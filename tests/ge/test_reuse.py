@@ -116,6 +116,8 @@ def test_a_run_hashed_by_the_versions_that_counted_every_field_resumes(tmp_path,
     checkpoint.config_hash = old
     ge.run.run_evolution(cfg, resume=checkpoint)  # not refused
     assert json.loads((out / "run.json").read_text())["config_hash"] == ge.run.config_hash(cfg)
+    checkpoint.config_hash = old  # run.json rewritten, then killed before a new checkpoint
+    ge.run.run_evolution(cfg, resume=checkpoint)  # still not refused
 
 
 def test_fields_added_later_count_in_the_hash_only_away_from_their_defaults():
