@@ -246,10 +246,8 @@ def describe_run(out: str | Path, trim: bool = True) -> dict[str, Any]:
     if not hasattr(fitness, "with_trim") or summary["best_phenotype"] is None:
         raise ValueError(f"{summary_file}: only a run with a best tree whose fitness describes "
                          "trees (the recon rollout fitness) can be described")
-    seeds = cfg.evaluation.validation_seeds()
-    fitness = (build_validation_fitness(cfg, fitness) if seeds else None) or fitness
-    fitness = fitness.with_trim(trim)
-    seeds = seeds or cfg.evaluation.seeds(summary["generations"])
+    fitness = (build_validation_fitness(cfg, fitness) or fitness).with_trim(trim)
+    seeds = cfg.evaluation.validation_seeds() or cfg.evaluation.seeds(summary["generations"])
     executor = build_executor(cfg, fitness)
     try:
         summary["tree"] = fitness.describe(summary["best_phenotype"], seeds, executor)
