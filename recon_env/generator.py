@@ -12,9 +12,11 @@ limit, and the threats. Threats come from named layout templates, because indepe
 per-field ranges cannot express a belt with a gap or a guarded target: one ground template
 (:data:`GROUND_TEMPLATES`) and one air template (:data:`AIR_TEMPLATES`) per draw, by the
 file's weights. Each draw carries ``Scenario.kind = "PRESET:GROUND+AIR"`` so results can be
-grouped by it, and goes through :func:`recon_env.scenario.parse_scenario`, the validation of
-hand-written files. Which draw numbers may be trained on, validated on or reported is said in
-:mod:`recon_env.seeds`.
+grouped by it (:func:`template_of` reads it), and goes through
+:func:`recon_env.scenario.parse_scenario`, the validation of hand-written files.
+:class:`Strata` orders a distribution's draws template by template, for training blocks that
+hold every template equally often. Which draw numbers may be trained on, validated on or
+reported is said in :mod:`recon_env.seeds`.
 
 Home base sits at the local origin. A distribution file is validated on load: a bad file
 raises :class:`~recon_env.scenario.ScenarioError` naming the file and the field.
@@ -377,6 +379,52 @@ def generate(preset: str | Path | Distribution, number: int) -> Scenario:
     dist = preset if isinstance(preset, Distribution) else load_distribution(preset)
     data = draw_dict(dist, number)
     return parse_scenario(data, f"{data['name']} (generated from {dist.origin_file})")
+
+
+def template_of(kind: str, table: str = "ground") -> str:
+    """The ``table`` template a draw's kind tag names (``"PRESET:GROUND+AIR"``); a tag of
+    another shape (a hand-written scenario's) is returned whole."""
+    preset, colon, layout = kind.rpartition(":")
+    ground, plus, air = layout.partition("+")
+    if not (preset and colon and plus):
+        return kind
+    return ground if table == "ground" else air
+
+
+class Strata:
+    """The draws of one distribution taken template by template, for training blocks that
+    hold each template equally often.
+
+    With n templates of ``table`` weighted above zero, index k is the ``k // n``-th draw
+    number (counting from ``start``) whose template is the ``k % n``-th, so any n consecutive
+    indices hold one draw of each: a block of 30 default-preset draws holds 6 of each of its
+    five ground templates, where 30 plain draws hold anywhere from none to a dozen of one.
+    Within a template the draws are the distribution's own, in order. Draws are made once
+    each, as far as the highest index asked for.
+    """
+
+    def __init__(self, dist: Distribution, table: str = "ground", start: int = 0) -> None:
+        if table not in TEMPLATE_TABLES:
+            raise ValueError(f"table: expected one of {list(TEMPLATE_TABLES)}, got {table!r}")
+        self.dist, self.table, self.scanned = dist, table, start
+        weights = dist.templates[table]
+        self.names = tuple(n for n in TEMPLATE_TABLES[table] if weights[n] > 0)
+        self.found: dict[str, list[int]] = {n: [] for n in self.names}
+
+    def expected(self, index: int) -> float:
+        """About where the draw at ``index`` lies, from the template weights, without drawing."""
+        weights = self.dist.templates[self.table]
+        name, j = self.names[index % len(self.names)], index // len(self.names)
+        return self.scanned + (j + 1) * sum(weights.values()) / weights[name]
+
+    def draw(self, index: int) -> int:
+        """The draw number at ``index`` (a whole number >= 0)."""
+        name, j = self.names[index % len(self.names)], index // len(self.names)
+        while len(self.found[name]) <= j:
+            kind = draw_dict(self.dist, self.scanned)["kind"]
+            self.found[template_of(kind, self.table)].append(self.scanned)
+            self.scanned += 1
+        return self.found[name][j]
 
 
 MAX_SITES = {"none": 0, "single_site": 1, "belt_gap": 5, "guarded_target": 1, "astride_route": 1}

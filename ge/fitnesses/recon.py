@@ -20,7 +20,11 @@ A scenario listed as ``"NAME~*"`` stands for a family of variants: evaluation se
 variant ``k`` of NAME (``"NAME~k"``, see :mod:`recon_env.variants`) with episode seed ``k``, so
 rotating seeds train on a new sample of the family every generation (``["scenario3",
 "scenario3~*"]`` mixes the scenario itself and its variants). Variant envs are kept in a small
-most-recently-used pool.
+most-recently-used pool. With ``stratify = "ground"`` (or ``"air"``) a generator family's
+training draws are taken template by template (:class:`recon_env.generator.Strata`):
+evaluation seed ``k`` plays stratified draw ``k`` on episode seed ``k``, so every block of
+consecutive seeds holds each threat template equally often; the pick, trim and unseen seeds
+fly plain draws (:meth:`RolloutFitness.validating`).
 
 :meth:`RolloutFitness.describe` (from :class:`ge.fitnesses.trees.EpisodeFitness`, shared with
 the gym plugin) turns the run's pick into the tree users read: simplified (same
@@ -48,6 +52,7 @@ from ge.errors import ConfigError
 from ge.fitnesses.runner import EpisodeRunner, unavailable
 from ge.fitnesses.trees import OBJECTIVES, EpisodeFitness, check_test_seeds
 from recon_env.generator import PREFIX as GENERATED
+from recon_env.generator import TEMPLATE_TABLES, Strata, load_distribution, parse_name
 from recon_env.seeds import (
     GENERATOR_REPORT,
     GENERATOR_TRAIN,
@@ -64,6 +69,7 @@ class RolloutFitness(EpisodeFitness):
     """Mean mission score of a BT phenotype over scenarios x evaluation seeds."""
 
     validation_scenarios: tuple[str, ...] = ()  # the final pick's scenarios; empty: scenarios
+    stratify: str = ""  # a template table: training draws of generator families by template
 
     def __init__(
         self,
@@ -92,6 +98,7 @@ class RolloutFitness(EpisodeFitness):
         self.objective = objective
         self._envs: dict[str, gymnasium.Env] = {}
         self._runners: dict[str, tuple[gymnasium.Env, EpisodeRunner | None]] = {}
+        self._strata: dict[str, Strata] = {}  # by family name, with stratify
 
     @classmethod
     def from_settings(cls, s: ReconSettings) -> RolloutFitness:
@@ -107,6 +114,7 @@ class RolloutFitness(EpisodeFitness):
         fitness.test_seeds = tuple(range(s.test_seed, s.test_seed + s.test_episodes))
         fitness.objective = s.objective
         fitness.validation_scenarios = tuple(s.validation_scenarios)
+        fitness.stratify = s.stratify
         return fitness
 
     def on_flight_model(self, flight_model: str) -> RolloutFitness:
@@ -121,11 +129,13 @@ class RolloutFitness(EpisodeFitness):
 
     def validating(self) -> RolloutFitness | None:
         """The version the final pick is validated and trimmed with: on
-        ``validation_flight_model`` and ``validation_scenarios`` (None: this one)."""
-        if not (self.validation_flight_model or self.validation_scenarios):
+        ``validation_flight_model`` and ``validation_scenarios``, plain draws where training
+        is stratified (None: this one)."""
+        if not (self.validation_flight_model or self.validation_scenarios or self.stratify):
             return None
         other = self.on_flight_model(self.validation_flight_model or self.flight_model)
         other.scenarios = self.validation_scenarios or self.scenarios
+        other.stratify = ""
         return other
 
     @property
@@ -147,7 +157,22 @@ class RolloutFitness(EpisodeFitness):
 
     def cases(self, seeds: tuple[int, ...]) -> list[tuple[str, int]]:
         """The (scenario, episode seed) pairs an evaluation on ``seeds`` plays."""
-        return [(family_member(s, k), k) for s in self.scenarios for k in seeds or (0,)]
+        return [(self.member(s, k), k) for s in self.scenarios for k in seeds or (0,)]
+
+    def member(self, name: str, k: int) -> str:
+        """The scenario evaluation seed ``k`` plays of ``name``: member ``k`` of a family, or
+        with ``stratify`` the ``k``-th stratified draw of a generator family."""
+        if not (self.stratify and name.startswith(GENERATED) and name.endswith(FAMILY)):
+            return family_member(name, k)
+        return family_member(name, self.strata(name).draw(k))
+
+    def strata(self, name: str) -> Strata:
+        """The stratified draws of generator family ``name`` (made on first use)."""
+        kept = self._strata.get(name)
+        if kept is None:
+            preset, _ = parse_name(family_member(name, 0))
+            kept = self._strata[name] = Strata(load_distribution(preset), self.stratify)
+        return kept
 
     def case_of(self, record: dict[str, Any]) -> tuple[str, int]:
         """The (scenario, seed) pair an episode record answers."""
@@ -308,7 +333,8 @@ class ReconSettings:
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
     trim: bool = True  # the final tree: drop nodes while it scores no worse (describe)
     episode_loop: str = "auto"  # "gym": never the compiled runner (the reference path)
-    objective: str = "mean"  # ge.fitnesses.trees.OBJECTIVES: mean, kind_mean, cvar25
+    objective: str = "mean"  # ge.fitnesses.trees.OBJECTIVES: mean, kind_mean, cvar25, ...
+    stratify: str = ""  # "ground" / "air": generator-family training draws by that template
     test_seed: int = 5000  # the final tree is played on these unseen seeds, reported last
     test_episodes: int = 0  # 0: none
 
@@ -330,6 +356,22 @@ def _check_within(cfg: RunConfig, key: str, seeds: Sequence[int], allowed: range
         check(allowed.start <= min(seeds) and max(seeds) < allowed.stop, cfg.path, key,
               f"such that its draws {min(seeds)}-{max(seeds)} lie in the generator's {use} "
               f"range {allowed.start}-{allowed.stop - 1} (recon_env.seeds)", min(seeds))
+
+
+def _check_stratified(cfg: RunConfig, s: ReconSettings, seeds: range) -> None:
+    """Stratified training draws lie in the training range too (a rare template's draws lie
+    far out); where the weights say they cannot, without drawing them."""
+    fitness = RolloutFitness.from_settings(s)
+    for name in s.scenarios:
+        if name.startswith(GENERATED) and name.endswith(FAMILY):
+            strata = fitness.strata(name)
+            last = range(max(seeds.start, seeds.stop - len(strata.names)), seeds.stop)
+            top = max(strata.expected(k) for k in last)
+            if top < GENERATOR_TRAIN.stop:
+                top = max(strata.draw(k) for k in last)
+            check(top < GENERATOR_TRAIN.stop, cfg.path, "[fitness] stratify", f"such that the "
+                  f"stratified draws of {name} lie in the generator's training range "
+                  f"{GENERATOR_TRAIN.start}-{GENERATOR_TRAIN.stop - 1}; its highest draw is", top)
 
 
 class ReconPlugin:
@@ -368,6 +410,14 @@ class ReconPlugin:
         listed = (*s.scenarios, *s.validation_scenarios)
         families = [name for name in listed if name.endswith(FAMILY)]
         generated = [name for name in families if name.startswith(GENERATED)]
+        if s.stratify:
+            check(s.stratify in TEMPLATE_TABLES, p, "[fitness] stratify",
+                  f'"" or one of {list(TEMPLATE_TABLES)}', s.stratify)
+            check(any(n.startswith(GENERATED) and n.endswith(FAMILY) for n in s.scenarios), p,
+                  "[fitness] stratify", "empty unless [fitness] scenarios holds a generator "
+                  "family (gen:PRESET~*)", s.stratify)
+            check(e.validation_episodes > 0, p, "[fitness] stratify", "empty without "
+                  "[evaluation] validation_episodes (the pick flies plain draws)", s.stratify)
         check(not generated or len(generated) == len(families), p, "[fitness] scenarios",
               "variant families (NAME~*) or generator families (gen:PRESET~*), not both (with "
               "validation_scenarios)", families)
@@ -375,6 +425,8 @@ class ReconPlugin:
         if generated:  # the draw number is the seed: each use keeps to its range of draws
             _check_within(cfg, "[evaluation] seed", range(e.seed, last + 1), GENERATOR_TRAIN,
                           "training")
+            if s.stratify:
+                _check_stratified(cfg, s, range(e.seed, last + 1))
             _check_within(cfg, "[evaluation] validation_seed", e.validation_seeds(),
                           GENERATOR_VALIDATION, "validation")
             _check_within(cfg, "[fitness] test_seed",

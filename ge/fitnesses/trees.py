@@ -23,13 +23,19 @@ import bt
 from ge.config import RunConfig, check
 from ge.evaluation import Executor
 from ge.fitness import Fitness
+from recon_env.generator import template_of
 
 CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
 # What a fitness value is, over an evaluation's episodes: the mean score; the mean over
 # mission kinds (a record's "kind") of each kind's mean score, so that no kind of mission
 # weighs more for being drawn more often; or the mean of the worst quarter of the scores
-# (CVaR at 25 %), so that a tree is judged by the missions it does worst.
-OBJECTIVES = ("mean", "kind_mean", "cvar25")
+# (CVaR at 25 %), so that a tree is judged by the missions it does worst; or, by ground
+# threat template (recon_env.generator.template_of of a record's "kind"), the mean score of
+# the template the tree does worst on ("worst_ground"), or half that plus half the mean
+# ("mean_worst_ground"), so that dropping a capability one template needs costs the whole
+# fitness and not its share of draws (best with blocks stratified by template, [fitness]
+# stratify = "ground" of the recon plugin, so each template's mean is over as many draws).
+OBJECTIVES = ("mean", "kind_mean", "cvar25", "worst_ground", "mean_worst_ground")
 
 Score = Callable[[str, tuple[int, ...]], Fitness]
 
@@ -159,6 +165,12 @@ def objective_value(episodes: list[dict[str, Any]], objective: str = "mean") -> 
         return statistics.fmean(statistics.fmean(v) for v in by_kind.values())
     if objective == "cvar25":
         return statistics.fmean(sorted(scores)[: max(1, len(scores) // 4)])
+    if objective in ("worst_ground", "mean_worst_ground"):
+        by_template: dict[str, list[float]] = {}
+        for e in episodes:
+            by_template.setdefault(template_of(e.get("kind", "")), []).append(e["score"])
+        worst = min(statistics.fmean(v) for v in by_template.values())
+        return worst if objective == "worst_ground" else 0.5 * (worst + statistics.fmean(scores))
     raise ValueError(f"objective: expected one of {OBJECTIVES}, got {objective!r}")
 
 

@@ -23,6 +23,21 @@ def test_cvar25_is_the_mean_of_the_worst_quarter():
     assert objective_value(EPISODES[:3], "cvar25") == 4.0  # at least one episode
 
 
+GROUND = [{"score": s, "kind": f"default:{g}+none"} for s, g in
+          [(4.0, "none"), (2.0, "none"), (1.0, "belt_gap"), (2.0, "belt_gap"),
+           (3.0, "guarded_target")]]
+
+
+def test_worst_ground_is_the_mean_of_the_template_done_worst():
+    assert objective_value(GROUND, "worst_ground") == pytest.approx(1.5)
+    assert objective_value(GROUND, "mean_worst_ground") == pytest.approx((1.5 + 12 / 5) / 2)
+    # the air template does not split a ground template
+    mixed = [{**e, "kind": e["kind"].replace("+none", f"+air{i}")} for i, e in enumerate(GROUND)]
+    assert objective_value(mixed, "worst_ground") == pytest.approx(1.5)
+    # hand-written scenarios are grouped by their whole kind tag
+    assert objective_value(EPISODES, "worst_ground") == pytest.approx(1.0)
+
+
 def test_unknown_objective_is_refused():
     with pytest.raises(ValueError, match="objective"):
         objective_value(EPISODES, "median")

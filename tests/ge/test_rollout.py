@@ -222,3 +222,38 @@ def test_validation_scenarios_are_flown_by_the_pick_and_checked_like_the_trainin
         parse_config({"grammar": {"file": "recon"}, "fitness": {
             "kind": "rollout", "scenarios": ["scenario1"], "validation_scenarios": ["scenario2"]},
             "evaluation": {"episodes": 1}}, "v.toml")
+
+
+def test_stratified_training_draws_hold_each_ground_template_and_the_pick_flies_plain_ones():
+    from ge.config import ConfigError
+    from ge.plugins import build_fitness
+    from ge.run import build_validation_fitness
+    from recon_env.generator import Strata, load_distribution, template_of
+
+    def cfg(fitness=None, **evaluation):
+        return parse_config({"grammar": {"file": "recon"}, "fitness": {
+            "kind": "rollout", "scenarios": ["gen:default~*"], "stratify": "ground",
+            **(fitness or {})}, "evaluation": {"episodes": 10, "validation_episodes": 3,
+                                               "validation_seed": 1_000_000, **evaluation}},
+            "s.toml")
+
+    good = cfg()
+    fitness = build_fitness(good)
+    strata = Strata(load_distribution("default"))
+    cases = fitness.cases(tuple(range(30, 40)))
+    assert cases == [(f"gen:default~{strata.draw(k)}", k) for k in range(30, 40)]
+    fit = fitness("reactive_fallback(orbit_target, search_area)", tuple(range(30, 40)))
+    assert [e["scenario"] for e in fit.extra["episodes"]] == [c for c, _ in cases]
+    assert {template_of(e["kind"]) for e in fit.extra["episodes"]} == set(strata.names)
+    validation = build_validation_fitness(good, fitness)  # plain draws, even without
+    assert validation.stratify == "" and validation.scenarios == ("gen:default~*",)
+    assert validation.cases((1_000_000,)) == [("gen:default~1000000", 1_000_000)]
+    assert fitness.refined().cases((31,)) == fitness.cases((31,))  # refining stays stratified
+    with pytest.raises(ConfigError, match=r"s.toml: \[fitness\] stratify must be .*ground"):
+        cfg({"stratify": "sea"})
+    with pytest.raises(ConfigError, match=r"\[fitness\] stratify must be empty unless"):
+        cfg({"scenarios": ["scenario1~*"]})
+    with pytest.raises(ConfigError, match=r"\[fitness\] stratify must be empty without"):
+        cfg(validation_episodes=0)
+    with pytest.raises(ConfigError, match=r"stratify must be such that the stratified draws"):
+        cfg(seed=999_000)  # a rare template's draws run past the training range

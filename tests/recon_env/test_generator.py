@@ -20,10 +20,13 @@ from recon_env.fuel import fuel_need
 from recon_env.generator import (
     AIR_TEMPLATES,
     GROUND_TEMPLATES,
+    Strata,
+    draw_dict,
     generate,
     list_presets,
     load_distribution,
     parse_distribution,
+    template_of,
 )
 from recon_env.oracle import fly
 from recon_env.scenario import ScenarioError, load_scenario, parse_scenario
@@ -158,6 +161,41 @@ def test_non_utf8_distribution_file(tmp_path):
     path.write_bytes(b"name = \"\xff\"\n")
     with pytest.raises(ScenarioError, match="bad.toml: not UTF-8"):
         load_distribution(path)
+
+
+def test_template_of_reads_a_draws_kind_and_passes_other_tags_through():
+    assert template_of("default:guarded_target+patrol_over_area") == "guarded_target"
+    assert template_of("my/file:none+crossing_patrols", "air") == "crossing_patrols"
+    assert template_of("hand-written") == "hand-written"
+    assert template_of("") == ""
+
+
+@pytest.mark.parametrize("table", ["ground", "air"])
+def test_strata_hold_each_template_equally_often_in_any_block(table):
+    dist = load_distribution("default")
+    strata = Strata(dist, table)
+    weighted = [n for n, w in dist.templates[table].items() if w > 0]
+    assert set(strata.names) == set(weighted)
+    n = len(strata.names)
+    draws = [strata.draw(k) for k in range(12 * n)]
+    assert len(set(draws)) == len(draws)  # no draw twice
+    for start in range(0, 12 * n - 6 * n + 1, 7):  # any block of 6 n consecutive indices
+        block = Counter(template_of(draw_dict(dist, d)["kind"], table)
+                        for d in draws[start:start + 6 * n])
+        assert block == dict.fromkeys(strata.names, 6)
+    for name in strata.names:  # within a template, the distribution's own draws in order
+        mine = draws[strata.names.index(name)::n]
+        plain = [k for k in range(max(draws) + 1)
+                 if template_of(draw_dict(dist, k)["kind"], table) == name]
+        assert mine == plain[:len(mine)]
+    assert Strata(dist, table).draw(5 * n - 1) == draws[5 * n - 1]  # the same, asked afresh
+    fresh = Strata(dist, table)
+    assert 0.5 < fresh.expected(12 * n - 1) / max(draws[-n:]) < 2.0
+
+
+def test_strata_of_an_unknown_table_are_refused():
+    with pytest.raises(ValueError, match="table"):
+        Strata(load_distribution("default"), "sea")
 
 
 def _mutations():
