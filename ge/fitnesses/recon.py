@@ -52,7 +52,13 @@ from ge.errors import ConfigError
 from ge.fitnesses.runner import EpisodeRunner, unavailable
 from ge.fitnesses.trees import OBJECTIVES, EpisodeFitness, check_test_seeds
 from recon_env.generator import PREFIX as GENERATED
-from recon_env.generator import TEMPLATE_TABLES, Strata, load_distribution, parse_name
+from recon_env.generator import (
+    TEMPLATE_TABLES,
+    Strata,
+    load_distribution,
+    parse_name,
+    template_of,
+)
 from recon_env.seeds import (
     GENERATOR_REPORT,
     GENERATOR_TRAIN,
@@ -235,9 +241,11 @@ class RolloutFitness(EpisodeFitness):
         record: the fitness logs it)."""
         played = self.play(tree, scenario, seed, trace)
         mission = played.info.get("mission", {})
+        kind = self.env(scenario).unwrapped.scenario.kind
         return {
             "scenario": scenario,
-            "kind": self.env(scenario).unwrapped.scenario.kind,
+            "kind": kind,
+            "ground": template_of(kind),
             "seed": seed,
             "score": float(mission.get("score", played.total_return)),
             "outcome": mission.get("outcome",

@@ -23,14 +23,13 @@ import bt
 from ge.config import RunConfig, check
 from ge.evaluation import Executor
 from ge.fitness import Fitness
-from recon_env.generator import template_of
 
 CHUNK = 10  # seeds per task when one evaluation is spread over an executor's workers
 # What a fitness value is, over an evaluation's episodes: the mean score; the mean over
 # mission kinds (a record's "kind") of each kind's mean score, so that no kind of mission
 # weighs more for being drawn more often; or the mean of the worst quarter of the scores
-# (CVaR at 25 %), so that a tree is judged by the missions it does worst; or, by ground
-# threat template (recon_env.generator.template_of of a record's "kind"), the mean score of
+# (CVaR at 25 %), so that a tree is judged by the missions it does worst; or, by a record's
+# "ground" (the recon plugin's ground threat template; else its "kind"), the mean score of
 # the template the tree does worst on ("worst_ground"), or half that plus half the mean
 # ("mean_worst_ground"), so that dropping a capability one template needs costs the whole
 # fitness and not its share of draws (best with blocks stratified by template, [fitness]
@@ -168,7 +167,7 @@ def objective_value(episodes: list[dict[str, Any]], objective: str = "mean") -> 
     if objective in ("worst_ground", "mean_worst_ground"):
         by_template: dict[str, list[float]] = {}
         for e in episodes:
-            by_template.setdefault(template_of(e.get("kind", "")), []).append(e["score"])
+            by_template.setdefault(e.get("ground", e.get("kind", "")), []).append(e["score"])
         worst = min(statistics.fmean(v) for v in by_template.values())
         return worst if objective == "worst_ground" else 0.5 * (worst + statistics.fmean(scores))
     raise ValueError(f"objective: expected one of {OBJECTIVES}, got {objective!r}")

@@ -98,7 +98,7 @@ def test_a_generator_family_trains_validates_and_reports_on_its_own_draws():
         ({"fitness": {"kind": "rollout", "scenarios": ["gen:hard~*", "scenario1~*"]},
           "evaluation": {"episodes": 1}}, "[fitness] scenarios must be variant families"),
         ({"fitness": {"kind": "rollout", "objective": "median"}, "evaluation": {
-            "episodes": 1}}, "[fitness] objective must be one of ['mean', 'kind_mean', 'cvar25']"),
+            "episodes": 1}}, "[fitness] objective must be one of ['mean', 'kind_mean',"),
         ({"fitness": {"kind": "rollout", "episode_loop": "fast"}, "evaluation": {
             "episodes": 1}}, "[fitness] episode_loop must be one of ['auto', 'gym']"),
         ({"fitness": {"kind": "santafe", "steps": -5}}, "[fitness] steps must be >= 1"),

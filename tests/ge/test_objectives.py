@@ -1,5 +1,7 @@
 """Fitness objectives over an evaluation's episodes (ge.fitnesses.trees.OBJECTIVES)."""
 
+import statistics
+
 import pytest
 
 from ge.fitnesses.recon import RolloutFitness
@@ -23,18 +25,15 @@ def test_cvar25_is_the_mean_of_the_worst_quarter():
     assert objective_value(EPISODES[:3], "cvar25") == 4.0  # at least one episode
 
 
-GROUND = [{"score": s, "kind": f"default:{g}+none"} for s, g in
-          [(4.0, "none"), (2.0, "none"), (1.0, "belt_gap"), (2.0, "belt_gap"),
-           (3.0, "guarded_target")]]
+GROUND = [{"score": s, "kind": f"default:{g}+air{i}", "ground": g} for i, (s, g) in
+          enumerate([(4.0, "none"), (2.0, "none"), (1.0, "belt_gap"), (2.0, "belt_gap"),
+                     (3.0, "guarded_target")])]
 
 
 def test_worst_ground_is_the_mean_of_the_template_done_worst():
     assert objective_value(GROUND, "worst_ground") == pytest.approx(1.5)
     assert objective_value(GROUND, "mean_worst_ground") == pytest.approx((1.5 + 12 / 5) / 2)
-    # the air template does not split a ground template
-    mixed = [{**e, "kind": e["kind"].replace("+none", f"+air{i}")} for i, e in enumerate(GROUND)]
-    assert objective_value(mixed, "worst_ground") == pytest.approx(1.5)
-    # hand-written scenarios are grouped by their whole kind tag
+    # records without a ground template are grouped by their kind tag
     assert objective_value(EPISODES, "worst_ground") == pytest.approx(1.0)
 
 
@@ -53,3 +52,9 @@ def test_the_recon_fitness_records_each_episode_kind_and_scores_by_its_objective
     fair = RolloutFitness(scenarios=("gen:default~*",), objective="kind_mean")(tree, seeds)
     assert fair.value == pytest.approx(objective_value(mean.extra["episodes"], "kind_mean"))
     assert fair.extra["mean_score"] == mean.value
+    assert all(e["ground"] == e["kind"].split(":")[1].split("+")[0]
+               for e in mean.extra["episodes"])
+    worst = RolloutFitness(scenarios=("gen:default~*",), objective="worst_ground")(tree, seeds)
+    assert worst.value == min(
+        statistics.fmean(e["score"] for e in mean.extra["episodes"] if e["ground"] == g)
+        for g in {e["ground"] for e in mean.extra["episodes"]})
