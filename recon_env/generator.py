@@ -406,7 +406,7 @@ class Strata:
     def __init__(self, dist: Distribution, table: str = "ground", start: int = 0) -> None:
         if table not in TEMPLATE_TABLES:
             raise ValueError(f"table: expected one of {list(TEMPLATE_TABLES)}, got {table!r}")
-        self.dist, self.table, self.scanned = dist, table, start
+        self.dist, self.table, self.start, self.scanned = dist, table, start, start
         weights = dist.templates[table]
         self.names = tuple(n for n in TEMPLATE_TABLES[table] if weights[n] > 0)
         self.found: dict[str, list[int]] = {n: [] for n in self.names}
@@ -415,7 +415,7 @@ class Strata:
         """About where the draw at ``index`` lies, from the template weights, without drawing."""
         weights = self.dist.templates[self.table]
         name, j = self.names[index % len(self.names)], index // len(self.names)
-        return self.scanned + (j + 1) * sum(weights.values()) / weights[name]
+        return self.start + (j + 1) * sum(weights.values()) / weights[name]
 
     def draw(self, index: int) -> int:
         """The draw number at ``index`` (a whole number >= 0)."""

@@ -189,8 +189,7 @@ def test_strata_hold_each_template_equally_often_in_any_block(table):
                  if template_of(draw_dict(dist, k)["kind"], table) == name]
         assert mine == plain[:len(mine)]
     assert Strata(dist, table).draw(5 * n - 1) == draws[5 * n - 1]  # the same, asked afresh
-    fresh = Strata(dist, table)
-    assert 0.5 < fresh.expected(12 * n - 1) / max(draws[-n:]) < 2.0
+    assert 0.5 < strata.expected(12 * n - 1) / max(draws[-n:]) < 2.0
 
 
 def test_strata_of_an_unknown_table_are_refused():
