@@ -245,7 +245,8 @@ def test_stratified_training_draws_hold_each_ground_template_and_the_pick_flies_
     fit = fitness("reactive_fallback(orbit_target, search_area)", tuple(range(30, 40)))
     assert [e["scenario"] for e in fit.extra["episodes"]] == [c for c, _ in cases]
     assert {template_of(e["kind"]) for e in fit.extra["episodes"]} == set(strata.names)
-    validation = build_validation_fitness(good, fitness)  # plain draws, even without
+    validation = build_validation_fitness(good, fitness)  # plain draws, even with no
+    # validation_scenarios of its own
     assert validation.stratify == "" and validation.scenarios == ("gen:default~*",)
     assert validation.cases((1_000_000,)) == [("gen:default~1000000", 1_000_000)]
     assert fitness.refined().cases((31,)) == fitness.cases((31,))  # refining stays stratified
