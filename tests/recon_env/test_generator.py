@@ -190,6 +190,7 @@ def test_strata_hold_each_template_equally_often_in_any_block(table):
         assert mine == plain[:len(mine)]
     assert Strata(dist, table).draw(5 * n - 1) == draws[5 * n - 1]  # the same, asked afresh
     assert 0.5 < strata.expected(12 * n - 1) / max(draws[-n:]) < 2.0
+    assert strata.expected(12 * n - 1) == Strata(dist, table).expected(12 * n - 1)  # not drawn
 
 
 def test_strata_of_an_unknown_table_are_refused():
