@@ -168,17 +168,12 @@ class RolloutFitness(EpisodeFitness):
     def member(self, name: str, k: int) -> str:
         """The scenario evaluation seed ``k`` plays of ``name``: member ``k`` of a family, or
         with ``stratify`` the ``k``-th stratified draw of a generator family."""
-        if not (self.stratify and name.startswith(GENERATED) and name.endswith(FAMILY)):
+        if not (self.stratify and generator_family(name)):
             return family_member(name, k)
-        return family_member(name, self.strata(name).draw(k))
-
-    def strata(self, name: str) -> Strata:
-        """The stratified draws of generator family ``name`` (made on first use)."""
-        kept = self._strata.get(name)
-        if kept is None:
-            preset, _ = parse_name(family_member(name, 0))
-            kept = self._strata[name] = Strata(load_distribution(preset), self.stratify)
-        return kept
+        strata = self._strata.get(name)
+        if strata is None:
+            strata = self._strata[name] = family_strata(name, self.stratify)
+        return family_member(name, strata.draw(k))
 
     def case_of(self, record: dict[str, Any]) -> tuple[str, int]:
         """The (scenario, seed) pair an episode record answers."""
@@ -366,20 +361,29 @@ def _check_within(cfg: RunConfig, key: str, seeds: Sequence[int], allowed: range
               f"range {allowed.start}-{allowed.stop - 1} (recon_env.seeds)", min(seeds))
 
 
+def generator_family(name: str) -> bool:
+    """Whether ``name`` is a generator family (``gen:PRESET~*``)."""
+    return name.startswith(GENERATED) and name.endswith(FAMILY)
+
+
+def family_strata(name: str, table: str) -> Strata:
+    """The draws of generator family ``name`` stratified by its ``table`` templates."""
+    preset, _ = parse_name(family_member(name, 0))
+    return Strata(load_distribution(preset), table)
+
+
 def _check_stratified(cfg: RunConfig, s: ReconSettings, seeds: range) -> None:
     """Stratified training draws lie in the training range too (a rare template's draws lie
     far out); where the weights say they cannot, without drawing them."""
-    fitness = RolloutFitness.from_settings(s)
-    for name in s.scenarios:
-        if name.startswith(GENERATED) and name.endswith(FAMILY):
-            strata = fitness.strata(name)
-            last = range(max(seeds.start, seeds.stop - len(strata.names)), seeds.stop)
-            top = max(strata.expected(k) for k in last)
-            if top < GENERATOR_TRAIN.stop:
-                top = max(strata.draw(k) for k in last)
-            check(top < GENERATOR_TRAIN.stop, cfg.path, "[fitness] stratify", f"such that the "
-                  f"stratified draws of {name} lie in the generator's training range "
-                  f"{GENERATOR_TRAIN.start}-{GENERATOR_TRAIN.stop - 1}; its highest draw is", top)
+    for name in filter(generator_family, s.scenarios):
+        strata = family_strata(name, s.stratify)
+        last = range(max(seeds.start, seeds.stop - len(strata.names)), seeds.stop)
+        top = max(strata.expected(k) for k in last)
+        if top < GENERATOR_TRAIN.stop:
+            top = max(strata.draw(k) for k in last)
+        check(top < GENERATOR_TRAIN.stop, cfg.path, "[fitness] stratify", f"such that the "
+              f"stratified draws of {name} lie in the generator's training range "
+              f"{GENERATOR_TRAIN.start}-{GENERATOR_TRAIN.stop - 1}; its highest draw is", top)
 
 
 class ReconPlugin:
@@ -417,13 +421,13 @@ class ReconPlugin:
               list(s.validation_scenarios))
         listed = (*s.scenarios, *s.validation_scenarios)
         families = [name for name in listed if name.endswith(FAMILY)]
-        generated = [name for name in families if name.startswith(GENERATED)]
+        generated = [name for name in families if generator_family(name)]
         if s.stratify:
             check(s.stratify in TEMPLATE_TABLES, p, "[fitness] stratify",
                   f'"" or one of {list(TEMPLATE_TABLES)}', s.stratify)
-            check(any(n.startswith(GENERATED) and n.endswith(FAMILY) for n in s.scenarios), p,
-                  "[fitness] stratify", "empty unless [fitness] scenarios holds a generator "
-                  "family (gen:PRESET~*)", s.stratify)
+            check(any(map(generator_family, s.scenarios)), p, "[fitness] stratify",
+                  "empty unless [fitness] scenarios holds a generator family (gen:PRESET~*)",
+                  s.stratify)
             check(e.validation_episodes > 0, p, "[fitness] stratify", "empty without "
                   "[evaluation] validation_episodes (the pick flies plain draws)", s.stratify)
         check(not generated or len(generated) == len(families), p, "[fitness] scenarios",
