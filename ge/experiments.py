@@ -36,10 +36,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from ge.config import load_config
+from ge.config import RunConfig, load_config
 from ge.errors import GEError
 from ge.fitnesses.recon import RolloutFitness, is_recon, settings
-from ge.run import reuse_run, run_evolution
+from ge.run import reusable_checkpoint, reuse_run, run_evolution
+from ge.runfolder import held_files
 
 
 def exit_with(parent: int) -> None:
@@ -54,18 +55,38 @@ def exit_with(parent: int) -> None:
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
+def job_config(cfg: RunConfig, seed: int, scenario: str | None, out: str) -> RunConfig:
+    """The config of one run: ``cfg`` with the run's seed and folder, trained on ``scenario``
+    alone when it is given."""
+    cfg = cfg.with_overrides(seed=seed, out=out, workers=1, progress=False)
+    if scenario is None:
+        return cfg
+    if not is_recon(cfg):
+        raise GEError(f"{cfg.path}: --scenarios needs a rollout fitness")
+    return replace(cfg, fitness=replace(cfg.fitness, settings={**cfg.fitness.settings,
+                                                               "scenarios": [scenario]}))
+
+
+def check_folder(cfg: RunConfig, reuse: bool, overwrite: bool) -> None:
+    """Raise GEError, before any run starts, when a run's folder cannot be used as asked: it
+    holds a run (or, with ``reuse``, an unfinished one) and ``overwrite`` is not given, or
+    ``reuse`` would read a run of another config."""
+    folder = Path(cfg.run.out)
+    if reuse and (folder / "summary.json").is_file():
+        reusable_checkpoint(cfg)
+    elif not overwrite and held_files(folder):
+        raise GEError(f"{folder}: holds an unfinished run; resume it with python -m ge evolve "
+                      f"--resume {folder}, or pass --overwrite to evolve it again" if reuse else
+                      f"{folder}: holds a run already; pass --reuse to read it or --overwrite "
+                      "to evolve it again")
+
+
 def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str | None,
             out: str, test_seeds: tuple[int, ...] = (), reuse: bool = False,
             overwrite: bool = False) -> dict[str, Any]:
     """Run one evolution (or, with ``reuse``, read the finished run in ``out``) and return its
     record; ``test_seeds`` re-fly the tree users get (trimmed, else pruned, else as evolved)."""
-    cfg = load_config(config, assignments).with_overrides(
-        seed=seed, out=out, workers=1, progress=False)
-    if scenario is not None:
-        if not is_recon(cfg):
-            raise GEError(f"{config}: --scenarios needs a rollout fitness")
-        cfg = replace(cfg, fitness=replace(cfg.fitness, settings={**cfg.fitness.settings,
-                                                                  "scenarios": [scenario]}))
+    cfg = job_config(load_config(config, assignments), seed, scenario, out)
     folder = Path(out)
     if reuse and (folder / "summary.json").is_file():
         summary = reuse_run(cfg)
@@ -159,17 +180,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     scenarios = args.scenarios or [None]  # None: the config's own scenarios
     assignments = tuple(args.assignments)
-    try:
-        load_config(args.config, assignments)  # fail fast on a bad config
-    except GEError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
     out = Path(args.out)
     test_seeds = tuple(args.test_seeds) if args.kind == "recon" else ()
     jobs = [(args.config, assignments, seed, scenario,
              str(out / (scenario or args.kind).replace("*", "all") / f"seed{seed}"), test_seeds,
              args.reuse, args.overwrite)
             for scenario in scenarios for seed in range(1, args.seeds + 1)]
+    try:  # fail fast on a bad config or a folder that cannot be used as asked
+        cfg = load_config(args.config, assignments)
+        for _, _, seed, scenario, folder, *_ in jobs:
+            check_folder(job_config(cfg, seed, scenario, folder), args.reuse, args.overwrite)
+    except GEError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     records = []
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn"),
                              initializer=exit_with, initargs=(os.getpid(),)) as pool:

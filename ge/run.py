@@ -284,21 +284,50 @@ def _pick_part(cfg: RunConfig) -> tuple[Any, ...]:
             {k: v for k, v in cfg.fitness.settings.items() if k in picking})
 
 
-def reuse_run(cfg: RunConfig, progress: bool = False) -> dict[str, Any]:
-    """The summary of the finished run in ``cfg.run.out``. When ``cfg`` picks differently (its
-    ``[evaluation]`` validation keys differ from the run's newest checkpoint's), the pick, trim
-    and summary are made again from that checkpoint (rewritten with ``cfg``); the evolution is
-    reused. Raises ValueError when ``cfg`` would evolve a different run, or the run is
-    unfinished."""
+def first_difference(run: Any, here: Any, where: str = "") -> str:
+    """The first field in which two configs (dataclasses, dicts, values) differ, as
+    ``"section.key: X in the run, Y here"``; empty when they are equal."""
+    if dataclasses.is_dataclass(run) and type(run) is type(here):
+        pairs = [(f.name, getattr(run, f.name), getattr(here, f.name))
+                 for f in dataclasses.fields(run)]
+    elif isinstance(run, dict) and isinstance(here, dict):
+        pairs = [(k, run.get(k), here.get(k)) for k in sorted({*run, *here}, key=str)]
+    else:
+        return "" if run == here else f"{where or 'config'}: {run!r} in the run, {here!r} here"
+    for name, a, b in pairs:
+        found = first_difference(a, b, f"{where}.{name}" if where else str(name))
+        if found:
+            return found
+    return ""
+
+
+def reusable_checkpoint(cfg: RunConfig) -> Checkpoint:
+    """The newest checkpoint of the finished run in ``cfg.run.out``. Raises RunFolderError
+    when ``cfg`` would evolve a different run (naming the first field that differs), or the run
+    is unfinished."""
     out = Path(cfg.run.out)
     checkpoint = latest_checkpoint(out)
     own = checkpoint.config
-    if _evolution_part(own) != _evolution_part(cfg):
-        raise ValueError(f"{out}: the run was evolved from another config ({own.path}); "
-                         "evolve it again instead of reusing it")
+    differs = first_difference(_evolution_part(own), _evolution_part(cfg))
+    if differs:
+        raise runfolder.RunFolderError(
+            f"{out}: the run was evolved from another config ({own.path}; {differs}); evolve "
+            "it again instead of reusing it")
     if checkpoint.state.generation < own.run.generations:
-        raise ValueError(f"{out}: the run stopped at generation {checkpoint.state.generation} "
-                         f"of {own.run.generations}; resume it first")
+        raise runfolder.RunFolderError(
+            f"{out}: the run stopped at generation {checkpoint.state.generation} of "
+            f"{own.run.generations}; resume it first")
+    return checkpoint
+
+
+def reuse_run(cfg: RunConfig, progress: bool = False) -> dict[str, Any]:
+    """The summary of the finished run in ``cfg.run.out`` (:func:`reusable_checkpoint`). When
+    ``cfg`` picks differently (its ``[evaluation]`` validation keys differ from the run's newest
+    checkpoint's), the pick, trim and summary are made again from that checkpoint (rewritten
+    with ``cfg``); the evolution is reused."""
+    out = Path(cfg.run.out)
+    checkpoint = reusable_checkpoint(cfg)
+    own = checkpoint.config
     if _pick_part(own) == _pick_part(cfg):
         return json.loads((out / "summary.json").read_text())
     result = run_evolution(cfg, progress=progress, resume=checkpoint)

@@ -87,13 +87,18 @@ def _folder(out: Path) -> None:
         raise RunFolderError(f"{out}: cannot create the output folder ({exc.strerror})") from exc
 
 
+def held_files(out: str | Path) -> list[str]:
+    """The names of :data:`RUN_FILES` that ``out`` holds: empty for a folder free to claim."""
+    return [name for name in RUN_FILES if (Path(out) / name).exists()]
+
+
 def claim(out: str | Path, config_hash: str, overwrite: bool = False) -> Claim:
     """Start a new run in ``out`` (see the module docstring)."""
     out = Path(out)
     _folder(out)
     _lock(out)
     try:
-        found = [name for name in RUN_FILES if (out / name).exists()]
+        found = held_files(out)
         if found and not overwrite:
             raise RunFolderError(f"{out}: holds a run already ({', '.join(found)}); continue it "
                                  f"with --resume {out}, choose another --out, or pass "

@@ -61,6 +61,28 @@ def test_without_scenarios_the_configs_own_are_trained_on(tmp_path):
     assert summary["best_phenotype"] is not None
 
 
+def test_a_folder_that_cannot_be_used_is_one_line_before_any_run(tmp_path, capsys):
+    from ge.experiments import main
+
+    quick = ["--set", "run.population=8", "--set", "run.generations=1",
+             "--set", "evaluation.validation_episodes=2"]
+    command = ["recon", "--config", "ge/configs/quickstart.toml", "--seeds", "1",
+               "--out", str(tmp_path), "--test-seeds", *quick]
+    assert main(command) == 0
+    capsys.readouterr()
+    folder = tmp_path / "recon" / "seed1"
+    for more, says in [([], f"error: {folder}: holds a run already; pass --reuse"),
+                       (["--reuse", "--set", "variation.mutation_prob=0.5"],
+                        f"error: {folder}: the run was evolved from another config"
+                        f" (ge/configs/quickstart.toml; variation.mutation_prob: ")]:
+        assert main(command + more) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(says) and err.count("\n") == 1
+    (folder / "summary.json").unlink()  # as a killed run leaves it
+    assert main(command + ["--reuse"]) == 2
+    assert capsys.readouterr().err.startswith(f"error: {folder}: holds an unfinished run")
+
+
 def test_the_workers_end_when_the_experiment_is_killed(tmp_path):
     import signal
     import subprocess

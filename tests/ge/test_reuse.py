@@ -1,5 +1,6 @@
 """Reusing a finished run: the evolution is kept, the final pick follows the current config."""
 
+import dataclasses
 import json
 
 import pytest
@@ -7,7 +8,8 @@ import pytest
 import ge.run
 from ge.checkpoint import latest_checkpoint
 from ge.config import load_config
-from ge.run import reuse_run, run_evolution
+from ge.run import first_difference, reuse_run, run_evolution
+from ge.runfolder import RunFolderError
 
 QUICK = ("run.population=12", "run.generations=2", "run.workers=1", "run.progress=false",
          "evaluation.validation_episodes=2", "evaluation.validation_top=4")
@@ -64,9 +66,22 @@ def test_reusing_again_after_a_new_pick_reads_it(tmp_path, finished, monkeypatch
     assert reuse_run(cfg) == json.loads((out / "summary.json").read_text())
 
 
-def test_another_evolution_is_refused(finished):
-    with pytest.raises(ValueError, match="evolved from another config"):
+def test_another_evolution_is_refused_naming_the_field(finished):
+    with pytest.raises(RunFolderError, match="evolved from another config .*"
+                                             "variation.mutation_prob: 0.05 in the run, 0.1 here"):
         reuse_run(config(finished, "variation.mutation_prob=0.1"))
+
+
+def test_first_difference_walks_sections_and_settings():
+    cfg = load_config("ge/configs/quickstart.toml")
+    other = cfg.with_overrides(seed=cfg.run.seed + 1)
+    assert first_difference(cfg, cfg) == ""
+    seed = cfg.run.seed
+    assert first_difference(cfg, other) == f"run.seed: {seed} in the run, {seed + 1} here"
+    wider = dataclasses.replace(cfg, fitness=dataclasses.replace(
+        cfg.fitness, settings={**cfg.fitness.settings, "episodes_extra": 1}))
+    assert (first_difference(cfg, wider)
+            == "fitness.settings.episodes_extra: None in the run, 1 here")
 
 
 def test_an_unfinished_run_is_refused(tmp_path, finished):
@@ -74,7 +89,7 @@ def test_an_unfinished_run_is_refused(tmp_path, finished):
     (out / "checkpoints").mkdir(parents=True)
     first = sorted((finished / "checkpoints").glob("gen-*.ckpt"))[0]
     (out / "checkpoints" / first.name).write_bytes(first.read_bytes())
-    with pytest.raises(ValueError, match="stopped at generation 1 of 2"):
+    with pytest.raises(RunFolderError, match="stopped at generation 1 of 2"):
         reuse_run(config(out))
 
 
@@ -85,7 +100,7 @@ def test_the_grammar_counts_by_its_text_not_its_place(tmp_path, finished, monkey
     monkeypatch.setattr(ge.run, "run_evolution", no_evolution)
     assert reuse_run(config(finished, f'grammar.file="{moved}"'))["seed"] == 1
     moved.write_text(open(recon).read() + "\n<unused> ::= sensor_wide\n")
-    with pytest.raises(ValueError, match="evolved from another config"):
+    with pytest.raises(RunFolderError, match="evolved from another config"):
         reuse_run(config(finished, f'grammar.file="{moved}"'))
 
 
