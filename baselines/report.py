@@ -36,6 +36,7 @@ import bt
 import recon_env
 from baselines import load_tree
 from baselines.compare import compare, load_entry, scenario_list, to_markdown
+from ge.errors import GEError
 from recon_env.variants import FAMILY
 
 
@@ -255,8 +256,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help="evolve again into run folders that hold runs (replacing them)")
     ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args(argv)
-    exp = load_experiment(args.config)
-    runs = run_dirs(exp, args.reuse, args.workers, args.overwrite)
+    try:
+        exp = load_experiment(args.config)
+        runs = run_dirs(exp, args.reuse, args.workers, args.overwrite)
+    except (ExperimentError, GEError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     entries = [load_entry(b) for b in exp.baselines] + [load_entry(str(r)) for r in runs]
     heldout_seeds = list(range(exp.heldout_seeds)) if exp.heldout_seeds else None
     rows = compare(entries, scenario_list([training_scenario(exp)], exp.heldout, heldout_seeds),

@@ -69,6 +69,10 @@ report = "{tmp_path / 'docs' / 'tiny.md'}"
     assert main(["--config", str(exp), "--workers", "1", "--reuse"]) == 0
     assert (tmp_path / "results" / "tiny" / "ge-seed1" / "summary.json").stat().st_mtime == mtime
     assert "report:" in capsys.readouterr().out
+    # without --reuse or --overwrite the finished runs are refused, one line and exit 2
+    assert main(["--config", str(exp), "--workers", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "holds a run already" in err and err.count("\n") == 1
 
 
 def test_bad_experiment_config(tmp_path):
@@ -83,6 +87,12 @@ def test_bad_experiment_config(tmp_path):
         load_experiment(bad)
     with pytest.raises(ExperimentError, match="no such experiment config"):
         load_experiment(tmp_path / "none.toml")
+
+
+def test_a_bad_experiment_is_one_line_and_exit_2(tmp_path, capsys):
+    none = tmp_path / "none.toml"
+    assert main(["--config", str(none)]) == 2
+    assert capsys.readouterr().err == f"error: {none}: no such experiment config\n"
 
 
 @pytest.mark.parametrize("n", [1, 2, 3])
