@@ -75,10 +75,10 @@ def check_folder(cfg: RunConfig, reuse: bool, overwrite: bool) -> None:
     if reuse and (folder / "summary.json").is_file():
         reusable_checkpoint(cfg)
     elif not overwrite and held_files(folder):
-        raise GEError(f"{folder}: holds an unfinished run; resume it with python -m ge evolve "
-                      f"--resume {folder}, or pass --overwrite to evolve it again" if reuse else
-                      f"{folder}: holds a run already; pass --reuse to read it or --overwrite "
-                      "to evolve it again")
+        what = (f"holds an unfinished run; resume it with python -m ge evolve --resume {folder},"
+                " or pass --overwrite to evolve it again" if reuse else
+                "holds a run already; pass --reuse to read it or --overwrite to evolve it again")
+        raise GEError(f"{folder}: {what}")
 
 
 def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str | None,
