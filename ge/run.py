@@ -293,12 +293,19 @@ def first_difference(run: Any, here: Any, where: str = "") -> str:
     elif isinstance(run, dict) and isinstance(here, dict):
         pairs = [(k, run.get(k), here.get(k)) for k in sorted({*run, *here}, key=str)]
     else:
-        return "" if run == here else f"{where or 'config'}: {run!r} in the run, {here!r} here"
+        return "" if run == here else (f"{where or 'config'}: {_shown(run)} in the run, "
+                                       f"{_shown(here)} here")
     for name, a, b in pairs:
         found = first_difference(a, b, f"{where}.{name}" if where else str(name))
         if found:
             return found
     return ""
+
+
+def _shown(value: Any, width: int = 60) -> str:
+    """``repr(value)``, cut to ``width`` characters (a grammar's whole text is a value)."""
+    text = repr(value)
+    return text if len(text) <= width else text[:width - 3] + "..."
 
 
 def reusable_checkpoint(cfg: RunConfig) -> Checkpoint:

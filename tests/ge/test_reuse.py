@@ -100,8 +100,9 @@ def test_the_grammar_counts_by_its_text_not_its_place(tmp_path, finished, monkey
     monkeypatch.setattr(ge.run, "run_evolution", no_evolution)
     assert reuse_run(config(finished, f'grammar.file="{moved}"'))["seed"] == 1
     moved.write_text(open(recon).read() + "\n<unused> ::= sensor_wide\n")
-    with pytest.raises(RunFolderError, match="evolved from another config"):
+    with pytest.raises(RunFolderError, match="evolved from another config") as refused:
         reuse_run(config(finished, f'grammar.file="{moved}"'))
+    assert "grammar.file: " in str(refused.value) and len(str(refused.value)) < 400
 
 
 def test_new_validation_scenarios_pick_again_without_evolving(tmp_path, finished):
