@@ -104,21 +104,22 @@ def run_dirs(exp: Experiment, reuse: bool, workers: int | None,
              overwrite: bool = False) -> list[Path]:
     """One GE run per seed; with ``reuse``, a finished run is read instead (its final pick made
     again if the ge config now picks differently, ``ge.run.reuse_run``); a folder holding a run
-    that is not reused is refused unless ``overwrite``."""
+    that is not reused is refused unless ``overwrite``; every folder is checked before the
+    first run (``ge.run.check_folder``)."""
     from ge.config import load_config
-    from ge.run import reuse_run, run_evolution
+    from ge.run import check_folder, reuse_run, run_evolution
 
     cfg = load_config(exp.ge_config)
-    dirs = []
-    for seed in exp.ge_seeds:
-        out = Path(exp.out) / exp.name / f"ge-seed{seed}"
-        run_cfg = cfg.with_overrides(seed=seed, out=str(out), workers=workers)
-        if reuse and (out / "summary.json").is_file():
+    runs = [cfg.with_overrides(seed=seed, out=str(Path(exp.out) / exp.name / f"ge-seed{seed}"),
+                               workers=workers) for seed in exp.ge_seeds]
+    for run_cfg in runs:
+        check_folder(run_cfg, reuse, overwrite)
+    for run_cfg in runs:
+        if reuse and (Path(run_cfg.run.out) / "summary.json").is_file():
             reuse_run(run_cfg, progress=True)
         else:
             run_evolution(run_cfg, progress=True, overwrite=overwrite)
-        dirs.append(out)
-    return dirs
+    return [Path(run_cfg.run.out) for run_cfg in runs]
 
 
 def training_scenario(exp: Experiment) -> str:

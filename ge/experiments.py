@@ -39,8 +39,7 @@ from typing import Any
 from ge.config import RunConfig, load_config
 from ge.errors import GEError
 from ge.fitnesses.recon import RolloutFitness, is_recon, settings
-from ge.run import reusable_checkpoint, reuse_run, run_evolution
-from ge.runfolder import held_files
+from ge.run import check_folder, reuse_run, run_evolution
 
 
 def exit_with(parent: int) -> None:
@@ -65,20 +64,6 @@ def job_config(cfg: RunConfig, seed: int, scenario: str | None, out: str) -> Run
         raise GEError(f"{cfg.path}: --scenarios needs a rollout fitness")
     return replace(cfg, fitness=replace(cfg.fitness, settings={**cfg.fitness.settings,
                                                                "scenarios": [scenario]}))
-
-
-def check_folder(cfg: RunConfig, reuse: bool, overwrite: bool) -> None:
-    """Raise GEError, before any run starts, when a run's folder cannot be used as asked: it
-    holds a run (or, with ``reuse``, an unfinished one) and ``overwrite`` is not given, or
-    ``reuse`` would read a run of another config."""
-    folder = Path(cfg.run.out)
-    if reuse and (folder / "summary.json").is_file():
-        reusable_checkpoint(cfg)
-    elif not overwrite and held_files(folder):
-        what = (f"holds an unfinished run; resume it with python -m ge evolve --resume {folder},"
-                " or pass --overwrite to evolve it again" if reuse else
-                "holds a run already; pass --reuse to read it or --overwrite to evolve it again")
-        raise GEError(f"{folder}: {what}")
 
 
 def one_run(config: str, assignments: tuple[str, ...], seed: int, scenario: str | None,

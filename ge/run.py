@@ -327,6 +327,20 @@ def reusable_checkpoint(cfg: RunConfig) -> Checkpoint:
     return checkpoint
 
 
+def check_folder(cfg: RunConfig, reuse: bool, overwrite: bool) -> None:
+    """Raise RunFolderError when the run folder ``cfg.run.out`` cannot be used as asked: it
+    holds a run (or, with ``reuse``, an unfinished one) and ``overwrite`` is not given, or
+    ``reuse`` would read a run of another config."""
+    folder = Path(cfg.run.out)
+    if reuse and (folder / "summary.json").is_file():
+        reusable_checkpoint(cfg)
+    elif not overwrite and runfolder.held_files(folder):
+        what = (f"holds an unfinished run; resume it with python -m ge evolve --resume {folder},"
+                " or pass --overwrite to evolve it again" if reuse else
+                "holds a run already; pass --reuse to read it or --overwrite to evolve it again")
+        raise runfolder.RunFolderError(f"{folder}: {what}")
+
+
 def reuse_run(cfg: RunConfig, progress: bool = False) -> dict[str, Any]:
     """The summary of the finished run in ``cfg.run.out`` (:func:`reusable_checkpoint`). When
     ``cfg`` picks differently (its ``[evaluation]`` validation keys differ from the run's newest

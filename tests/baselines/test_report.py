@@ -72,7 +72,8 @@ report = "{tmp_path / 'docs' / 'tiny.md'}"
     # without --reuse or --overwrite the finished runs are refused, one line and exit 2
     assert main(["--config", str(exp), "--workers", "1"]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: ") and "holds a run already" in err and err.count("\n") == 1
+    assert err.startswith("error: ") and err.count("\n") == 1
+    assert "ge-seed1: holds a run already; pass --reuse to read it" in err
 
 
 def test_bad_experiment_config(tmp_path):
