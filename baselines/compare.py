@@ -9,7 +9,8 @@ Trees are shipped baseline names, tree files (bt text form) or ge run folders (t
 same episodes, with "-" for nodes and depth. Scenarios are built-in names, TOML
 paths, ``NAME~K`` variants or ``gen:PRESET~K`` generator draws; ``--generated PRESET:FIRST:COUNT``
 adds COUNT generator draws from FIRST, draw k flown on episode seed k (as GE's generator
-families pair them), in one pooled row; ``--suite [VERSION]`` adds the
+families pair them), in one pooled row, and several of them a further row pooling them all
+(``gen: all N sets``); ``--suite [VERSION]`` adds the
 out-of-family suite (:mod:`recon_env.suite`: a row per file and one pooling them; for reports
 only, never for choosing a tree or a setting); ``--heldout N`` adds N held-out variants of each
 (:mod:`recon_env.variants`), each played on ``--heldout-seeds M`` seeds (default: ``--seeds``).
@@ -500,7 +501,10 @@ def _compare(args: argparse.Namespace) -> int:
     cases = scenario_list(names, args.heldout, heldout_seeds)
     pools: dict[str, str] = {}
     for spec in args.generated:
-        cases += generated_draws(spec)
+        draws = generated_draws(spec)
+        cases += draws
+        if len(args.generated) > 1:
+            pools[draws[0][0]] = f"gen: all {len(args.generated)} sets"
     if args.suite:
         suite = load_suite(args.suite)
         cases += [(sc.name, sc, None) for sc in suite]

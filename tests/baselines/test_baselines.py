@@ -238,6 +238,18 @@ def test_generated_draws_fly_draw_k_on_seed_k_in_one_pooled_row(tmp_path):
         (f"gen:hard~{k}", str(k)) for k in range(1000000, 1000006)]
 
 
+def test_several_generated_sets_get_a_row_pooling_them_all(tmp_path):
+    import csv
+
+    assert main(["--trees", "baseline", "--generated", "hard:1000000:3", "easy:1000000:2",
+                 "--workers", "1", "--quiet", "--out", str(tmp_path)]) == 0
+    rows = list(csv.DictReader((tmp_path / "compare.csv").open()))
+    assert [(r["scenario"], r["episodes"]) for r in rows] == [
+        ("gen:hard 1000000-1000002", "3"), ("gen:easy 1000000-1000001", "2"),
+        ("gen: all 2 sets", "5")]
+    assert int(rows[-1]["n_success"]) == sum(int(r["n_success"]) for r in rows[:-1])
+
+
 @pytest.mark.parametrize("spec", ["hard", "hard:10", "hard:x:5", "hard:10:0"])
 def test_a_bad_draw_spec_is_a_usage_error(spec):
     with pytest.raises(SystemExit) as info:
