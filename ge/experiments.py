@@ -4,20 +4,20 @@
         --scenarios scenario1 scenario2 scenario3 --jobs 2 --out runs/experiments
     python -m ge.experiments santafe --config ge/configs/santafe.toml --seeds 30 --jobs 2
 
-Each run is an ordinary evolution (serial evaluation) with its own run seed and output
-folder; ``--jobs`` runs that many evolutions side by side. Columns: *best tree succeeds* (success
-rate 1 on the evaluation seeds), *new successful tree* (it succeeds and its fitness beats the
-best of generation 0, so it was not in generation 0), *success found after gen 0* (generation
-0 had no successful tree at all), the generation of the first success, and, for recon, the
-success rate on unseen seeds of the tree users get (trimmed, else pruned, else as evolved) and
-its nodes. ``--set section.key=value`` overrides the config; ``--reuse`` reads the runs already
-finished in ``OUT``, picking a run's tree again when the config's validation changed
-(``ge.run.reuse_run``). ``--scenarios`` runs one experiment per scenario, each trained on that
-scenario alone, in the folder ``OUT/SCENARIO`` (a variant family ``scenario1~*``:
-``scenario1~all``); without it the config's own scenarios are trained on, in ``OUT/recon``.
-The table goes to stdout and to ``OUT/table.md``, the per-run records to ``OUT/runs.json``.
-Killing the experiment (Ctrl-C or SIGTERM) ends its workers' evolutions too; each can be
-resumed from its last checkpoint.
+Each run is an ordinary evolution (serial evaluation) with its own run seed and output folder
+(``--seeds 10``: run seeds 1-10; ``--seeds 11-20``: those ten only); ``--jobs`` runs that many
+evolutions side by side. Columns: *best tree succeeds* (success rate 1 on the evaluation seeds),
+*new successful tree* (it succeeds and its fitness beats the best of generation 0, so it was not in
+generation 0), *success found after gen 0* (generation 0 had no successful tree at all), the
+generation of the first success, and, for recon, the success rate on unseen seeds of the tree users
+get (trimmed, else pruned, else as evolved) and its nodes. ``--set section.key=value`` overrides
+the config; ``--reuse`` reads the runs already finished in ``OUT``, picking a run's tree again when
+the config's validation changed (``ge.run.reuse_run``). ``--scenarios`` runs one experiment per
+scenario, each trained on that scenario alone, in the folder ``OUT/SCENARIO`` (a variant family
+``scenario1~*``: ``scenario1~all``); without it the config's own scenarios are trained on, in
+``OUT/recon``. The table goes to stdout and to ``OUT/table.md``, the per-run records to
+``OUT/runs.json``. Killing the experiment (Ctrl-C or SIGTERM) ends its workers' evolutions too;
+each can be resumed from its last checkpoint.
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ from typing import Any
 from ge.config import RunConfig, load_config
 from ge.errors import GEError
 from ge.fitnesses.recon import RolloutFitness, is_recon, settings
+from ge.pick_study import seed_range
 from ge.run import check_folder, reuse_run, run_evolution
 
 
@@ -143,12 +144,27 @@ def table(records: Sequence[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def run_seeds(text: str) -> tuple[int, ...]:
+    """``--seeds``: ``"10"`` -> run seeds 1 to 10, ``"11-20"`` -> 11 to 20."""
+    if "-" in text:
+        return seed_range(text)
+    try:
+        count = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected N or FIRST-LAST") from None
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: at least one run")
+    return tuple(range(1, count + 1))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m ge.experiments``."""
     parser = argparse.ArgumentParser(prog="python -m ge.experiments", description=__doc__)
     parser.add_argument("kind", choices=["recon", "santafe"])
     parser.add_argument("--config", required=True)
-    parser.add_argument("--seeds", type=int, default=10, help="runs per scenario (seeds 1..N)")
+    parser.add_argument("--seeds", type=run_seeds, default=run_seeds("10"),
+                        help="runs per scenario: N for run seeds 1..N, or FIRST-LAST "
+                             "(e.g. 11-20 for ten fresh seeds)")
     parser.add_argument("--scenarios", nargs="*", default=None,
                         help="recon: one experiment per scenario, each trained on it alone "
                              "(default: one experiment on the config's own scenarios)")
@@ -170,7 +186,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     jobs = [(args.config, assignments, seed, scenario,
              str(out / (scenario or args.kind).replace("*", "all") / f"seed{seed}"), test_seeds,
              args.reuse, args.overwrite)
-            for scenario in scenarios for seed in range(1, args.seeds + 1)]
+            for scenario in scenarios for seed in args.seeds]
     try:  # fail fast on a bad config or a folder that cannot be used as asked
         cfg = load_config(args.config, assignments)
         for _, _, seed, scenario, folder, *_ in jobs:

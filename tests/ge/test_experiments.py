@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 import bt
 from ge.experiments import one_run, table
 
@@ -59,6 +61,24 @@ def test_without_scenarios_the_configs_own_are_trained_on(tmp_path):
     assert record["scenario"] == "scenario2"
     summary = json.loads((tmp_path / "recon" / "seed1" / "summary.json").read_text())
     assert summary["best_phenotype"] is not None
+
+
+def test_a_seed_range_runs_those_seeds_only(tmp_path, capsys):
+    from ge.experiments import main, run_seeds
+
+    assert run_seeds("3") == (1, 2, 3) and run_seeds("11-13") == (11, 12, 13)
+    quick = ["--set", "run.population=8", "--set", "run.generations=1",
+             "--set", "evaluation.validation_episodes=2"]
+    assert main(["recon", "--config", "ge/configs/quickstart.toml", "--seeds", "4-4",
+                 "--out", str(tmp_path), "--test-seeds", *quick]) == 0
+    assert [r["seed"] for r in json.loads((tmp_path / "runs.json").read_text())] == [4]
+    assert sorted(p.name for p in (tmp_path / "recon").iterdir()) == ["seed4"]
+    capsys.readouterr()
+    for bad in ["0", "5-2", "ten"]:
+        with pytest.raises(SystemExit) as stop:
+            main(["recon", "--config", "ge/configs/quickstart.toml", "--seeds", bad])
+        assert stop.value.code == 2
+        assert "--seeds" in capsys.readouterr().err
 
 
 def test_a_folder_that_cannot_be_used_is_one_line_before_any_run(tmp_path, capsys):
