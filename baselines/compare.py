@@ -20,7 +20,8 @@ runner (:mod:`ge.fitnesses.runner`: the same records some ten times faster); ``-
 flies everything by ``bt.play``, the reference path (JSBSim and PPO entries always do).
 Writes ``compare.md`` and ``compare.csv`` (one row per tree, scenario label and flight model),
 ``pivot.md`` (success with its interval, a column per tree) and ``episodes.csv`` beside them,
-and prints the Markdown.
+with ``--generated`` also ``by_template.md`` (success by ground and air template over every
+generated draw, :mod:`baselines.breakdown`), and prints the Markdown.
 
 ``episodes.csv`` has one row per episode (:class:`Episode`), so that paired statistics are
 possible (every tree flies the same scenarios and seeds): ``tree``, ``scenario`` (the scenario's
@@ -59,7 +60,7 @@ from tqdm import tqdm
 
 import bt
 import recon_env
-from baselines import load_tree, tree_path
+from baselines import breakdown, load_tree, tree_path
 from ge.fitnesses.runner import EpisodeRunner, unavailable
 from recon_env.mission import MissionRecord
 from recon_env.scenario import Scenario, ScenarioError
@@ -515,7 +516,16 @@ def _compare(args: argparse.Namespace) -> int:
     md, csv_path = write_tables(result.rows, args.out)
     episodes_path = write_episodes(result.episodes, args.out)
     print(to_markdown(result.rows))
-    print(f"written: {md}, {csv_path} and {episodes_path}")
+    written = f"{md}, {csv_path} and {episodes_path}"
+    if args.generated:
+        by_template = breakdown.to_markdown(breakdown.tally(
+            (e.tree, e.flight_model, e.kind, e.outcome) for e in result.episodes))
+        (args.out / "by_template.md").write_text(by_template)
+        print("\nsuccess by generator template, every --generated set pooled:\n" + by_template)
+        written = f"{md}, {csv_path}, {episodes_path} and {args.out / 'by_template.md'}"
+    else:  # an earlier flight's table would speak for episodes it did not fly
+        (args.out / "by_template.md").unlink(missing_ok=True)
+    print(f"written: {written}")
     return 0
 
 
