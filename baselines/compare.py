@@ -4,7 +4,8 @@
         --scenarios scenario1 scenario3 --seeds 30 --flight-models kinematic --out results/cmp
 
 Trees are shipped baseline names, tree files (bt text form) or ge run folders (their
-``summary.json``: the trimmed, else pruned, best tree); ``ppo:FOLDER`` (or a path to its
+``summary.json``: the trimmed, else pruned, best tree; ``FOLDER@evolved``: that tree as evolved,
+so the two fly side by side); ``ppo:FOLDER`` (or a path to its
 ``model.zip``) is a policy trained by :mod:`baselines.ppo` (needs stable-baselines3), flown on the
 same episodes, with "-" for nodes and depth. Scenarios are built-in names, TOML
 paths, ``NAME~K`` variants or ``gen:PRESET~K`` generator draws; ``--generated PRESET:FIRST:COUNT``
@@ -97,20 +98,29 @@ def ppo_entry(spec: str) -> Entry:
     return Entry(f"{folder.name} (PPO)", ppo=str(folder))
 
 
+AS_EVOLVED = "@evolved"  # after a run folder: its best tree as evolved, neither pruned nor trimmed
+
+
 def load_entry(spec: str) -> Entry:
-    """A shipped tree name, a tree file, a ge run folder (its best tree, trimmed, else pruned) or
-    a PPO run (:func:`ppo_entry`)."""
+    """A shipped tree name, a tree file, a ge run folder (its best tree, trimmed, else pruned;
+    ``FOLDER@evolved``: as evolved) or a PPO run (:func:`ppo_entry`)."""
     if spec.startswith(PPO_PREFIX) or spec.endswith(".zip"):
         return ppo_entry(spec)
-    path = Path(spec)
+    as_evolved = spec.endswith(AS_EVOLVED)
+    path = Path(spec.removesuffix(AS_EVOLVED))
     if path.is_dir():
         summary_file = path / "summary.json"
         if not summary_file.is_file():
             raise FileNotFoundError(f"{path}: a run folder needs summary.json")
         summary = json.loads(summary_file.read_text())
+        if as_evolved:
+            return Entry(f"{path.name} (as evolved)", summary["best_phenotype"])
         tree = summary.get("tree", {})
         text = tree.get("trimmed") or tree.get("pruned") or summary["best_phenotype"]
         return Entry(f"{path.name} (evolved)", text)
+    if as_evolved:
+        raise FileNotFoundError(f"{spec}: {AS_EVOLVED} follows a ge run folder, and {path} is "
+                                f"not one")
     return Entry(tree_path(spec).stem, load_tree(spec))
 
 
@@ -137,7 +147,7 @@ def load_entries(specs: Sequence[str]) -> list[Entry]:
             k = next((k for k in range(1, len(path.parts) + 1)
                       if all(r[-k:] != path.parts[-k:] for r in rivals)), len(path.parts))
             kind = entry.name.partition(" (")[2]  # "evolved)", "PPO)" or empty for a tree file
-            label = "/".join(path.parts[-k:])
+            label = "/".join(path.parts[-k:]).removesuffix(AS_EVOLVED)
             entry = replace(entry, name=f"{label} ({kind}" if kind else label)
         named.append(entry)
     return named
@@ -439,7 +449,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m baselines.compare",
                                  description="Compare behaviour trees on recon scenarios.")
     ap.add_argument("--trees", nargs="+", default=["baseline"],
-                    help="shipped tree names, .bt files, ge run folders or ppo:FOLDER")
+                    help="shipped tree names, .bt files, ge run folders (FOLDER@evolved: its "
+                         "tree as evolved, not trimmed) or ppo:FOLDER")
     ap.add_argument("--scenarios", nargs="+",
                     help="built-in names, TOML paths, NAME~K, gen:PRESET~K (default: the "
                          "built-ins, or none with --suite)")

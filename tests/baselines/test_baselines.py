@@ -140,6 +140,10 @@ def test_cli_writes_tables_and_reads_run_folders(tmp_path, capsys):
         "best_phenotype": "follow_route", "tree": {"pruned": "sequence(follow_route, climb)",
                                                    "trimmed": "climb"}}))
     assert load_entry(str(trimmed)).text == "climb"
+    evolved = load_entry(f"{trimmed}@evolved")  # the tree as evolved, beside the shipped one
+    assert (evolved.name, evolved.text) == ("run2 (as evolved)", "follow_route")
+    with pytest.raises(FileNotFoundError, match="@evolved follows a ge run folder"):
+        load_entry("baseline@evolved")
     main(["--trees", "baseline", str(run), "--scenarios", "scenario1", "--seeds", "2",
           "--workers", "1", "--out", str(tmp_path / "out")])
     md = (tmp_path / "out" / "compare.md").read_text()
@@ -159,6 +163,9 @@ def test_run_folders_of_the_same_name_are_named_apart(tmp_path, capsys):
     assert [e.name for e in entries] == ["baseline", "lexicase/gen:default~all/seed1 (evolved)",
                                          "kind_mean/gen:default~all/seed1 (evolved)"]
     assert [e.text for e in entries[1:]] == ["climb", "follow_route"]
+    assert [e.name for e in load_entries([specs[0], f"{specs[0]}@evolved", f"{specs[1]}@evolved"])
+            ] == ["seed1 (evolved)", "lexicase/gen:default~all/seed1 (as evolved)",
+                  "kind_mean/gen:default~all/seed1 (as evolved)"]
     files = []
     for arm in ("a", "b"):
         (tmp_path / arm).mkdir()
