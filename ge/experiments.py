@@ -16,8 +16,9 @@ the config's validation changed (``ge.run.reuse_run``). ``--scenarios`` runs one
 scenario, each trained on that scenario alone, in the folder ``OUT/SCENARIO`` (a variant family
 ``scenario1~*``: ``scenario1~all``); without it the config's own scenarios are trained on, in
 ``OUT/recon``. The table goes to stdout and to ``OUT/table.md``, the per-run records to
-``OUT/runs.json``. Killing the experiment (Ctrl-C or SIGTERM) ends its workers' evolutions too;
-each can be resumed from its last checkpoint.
+``OUT/runs.json``; runs of other seeds that an earlier command recorded there stay in both files
+(``--seeds 11-20`` after ``--seeds 10``: a table of all twenty). Killing the experiment (Ctrl-C or
+SIGTERM) ends its workers' evolutions too; each can be resumed from its last checkpoint.
 """
 
 from __future__ import annotations
@@ -191,6 +192,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         cfg = load_config(args.config, assignments)
         for _, _, seed, scenario, folder, *_ in jobs:
             check_folder(job_config(cfg, seed, scenario, folder), args.reuse, args.overwrite)
+        earlier = read_records(out / "runs.json")  # runs of other seeds stay recorded
     except GEError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -203,11 +205,34 @@ def main(argv: Sequence[str] | None = None) -> int:
                   f" success={record['best_success']} first={record['first_success']} "
                   f"({record['wall_time']:.0f} s)", flush=True)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "runs.json").write_text(json.dumps(records, indent=2) + "\n")
-    text = table(records)
-    (out / "table.md").write_text(text + "\n")
-    print(text)
+    recorded = merged(earlier, records)
+    (out / "runs.json").write_text(json.dumps(recorded, indent=2) + "\n")
+    (out / "table.md").write_text(table(recorded) + "\n")
+    print(table(records))
+    if len(recorded) > len(records):
+        print(f"{out / 'table.md'}: all {len(recorded)} runs recorded in {out}, these and "
+              f"{len(recorded) - len(records)} from earlier commands")
     return 0
+
+
+def read_records(path: Path) -> list[dict[str, Any]]:
+    """The run records of an earlier experiment's ``runs.json`` ([] when there is none)."""
+    if not path.is_file():
+        return []
+    try:
+        records = json.loads(path.read_text())
+        if isinstance(records, list) and all("scenario" in r and "seed" in r for r in records):
+            return records
+    except (json.JSONDecodeError, TypeError, UnicodeDecodeError):
+        pass
+    raise GEError(f"{path}: not the runs.json of an experiment; move it away or pass another --out")
+
+
+def merged(earlier: list[dict[str, Any]], records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The earlier records with this command's runs in place of theirs, by scenario and seed."""
+    ran = {(r["scenario"], r["seed"]) for r in records}
+    kept = [r for r in earlier if (r["scenario"], r["seed"]) not in ran]
+    return sorted(kept + records, key=lambda r: (str(r["scenario"]), r["seed"]))
 
 
 if __name__ == "__main__":

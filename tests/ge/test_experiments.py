@@ -73,6 +73,17 @@ def test_a_seed_range_runs_those_seeds_only(tmp_path, capsys):
                  "--out", str(tmp_path), "--test-seeds", *quick]) == 0
     assert [r["seed"] for r in json.loads((tmp_path / "runs.json").read_text())] == [4]
     assert sorted(p.name for p in (tmp_path / "recon").iterdir()) == ["seed4"]
+    # a later range adds its runs to the record; the earlier run's stays
+    assert main(["recon", "--config", "ge/configs/quickstart.toml", "--seeds", "2-2",
+                 "--out", str(tmp_path), "--test-seeds", *quick]) == 0
+    assert [r["seed"] for r in json.loads((tmp_path / "runs.json").read_text())] == [2, 4]
+    assert (tmp_path / "table.md").read_text().splitlines()[2].split(" | ")[1] == "2"
+    assert "all 2 runs recorded" in capsys.readouterr().out
+    (tmp_path / "runs.json").write_text("not json")
+    assert main(["recon", "--config", "ge/configs/quickstart.toml", "--seeds", "3-3",
+                 "--out", str(tmp_path), "--test-seeds", *quick]) == 2
+    assert capsys.readouterr().err.startswith(f"error: {tmp_path / 'runs.json'}: not the runs")
+    assert not (tmp_path / "recon" / "seed3").exists()  # refused before any run
     capsys.readouterr()
     for bad in ["0", "5-2", "ten"]:
         with pytest.raises(SystemExit) as stop:
