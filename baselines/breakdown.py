@@ -11,12 +11,12 @@ generator draws (``--generated``). Episodes of other scenarios are left out.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from baselines.episodes_csv import EpisodesFileError, read_columns
 from recon_env.generator import AIR_TEMPLATES, GROUND_TEMPLATES, template_of
 
 NEEDED = ("tree", "flight_model", "kind", "outcome")  # the episodes.csv columns read here
@@ -81,31 +81,6 @@ def to_markdown(tallies: Sequence[Tally]) -> str:
     return "\n".join(lines) + "\n"
 
 
-class BreakdownError(ValueError):
-    """An episodes file that cannot be read; the message names it."""
-
-
-def read_episodes(path: Path) -> list[tuple[str, str, str, str]]:
-    """(tree, flight model, kind, outcome) of every row of an ``episodes.csv``."""
-    try:
-        with path.open(newline="") as f:
-            reader = csv.DictReader(f)
-            missing = [c for c in NEEDED if c not in (reader.fieldnames or ())]
-            if missing:
-                raise BreakdownError(f"{path}: not an episodes.csv of baselines.compare "
-                                     f"(no column {', '.join(missing)})")
-            rows = []
-            for row in reader:
-                values = tuple(row[c] for c in NEEDED)
-                if None in values:
-                    raise BreakdownError(f"{path}, line {reader.line_num}: too few fields")
-                rows.append(values)
-            return rows
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) else "not a text file"
-        raise BreakdownError(f"{path}: {reason}") from None
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m baselines.breakdown``."""
     parser = argparse.ArgumentParser(prog="python -m baselines.breakdown", description=__doc__,
@@ -113,8 +88,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("episodes", type=Path, help="an episodes.csv written by baselines.compare")
     args = parser.parse_args(argv)
     try:
-        table = to_markdown(tally(read_episodes(args.episodes)))
-    except BreakdownError as exc:
+        table = to_markdown(tally(read_columns([args.episodes], NEEDED)))
+    except EpisodesFileError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     if not table:
