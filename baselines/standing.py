@@ -7,7 +7,7 @@ the best reference on that row.
     python -m baselines.standing runs/suite/episodes.csv --against baseline classify_first
 
 Several ``episodes.csv`` files are read as one (a tree flown alone beside the references' own
-flight of the same episodes). Rows are the ``pooled_as`` labels of ``baselines.compare``; pooling
+flight of the same episodes); an episode in two of them is refused, not counted twice. Rows are the ``pooled_as`` labels of ``baselines.compare``; pooling
 rows (``suite v1 (all 15)``, ``gen: all N sets``) are not in ``episodes.csv``, so nothing is
 counted twice. Each flight model is judged on its own.
 """
@@ -22,7 +22,7 @@ from pathlib import Path
 
 from baselines.episodes_csv import EpisodesFileError, read_columns
 
-NEEDED = ("tree", "pooled_as", "flight_model", "outcome")  # the episodes.csv columns read here
+NEEDED = ("tree", "pooled_as", "flight_model", "outcome", "scenario", "seed")  # columns read
 LEVEL_MARGIN = 0.02  # issue 23: level is at least the better baseline's success minus this
 FAR_BEHIND = 0.15  # issue 23: never more than this behind the better baseline on one suite file
 
@@ -46,12 +46,19 @@ class Standing:
     far_behind: tuple[str, ...]  # rows more than FAR_BEHIND behind the best reference
 
 
-def standings(episodes: Sequence[tuple[str, str, str, str]], against: Sequence[str],
+def standings(episodes: Sequence[tuple[str, ...]], against: Sequence[str],
               margin: float = LEVEL_MARGIN) -> list[Standing]:
     """A :class:`Standing` for every tree that is not a reference, per flight model, in order
-    of first appearance. Each tree must have flown the rows its references flew."""
+    of first appearance, from (tree, row, flight model, outcome, scenario, seed) of every
+    episode. Every tree must have flown the rows the first reference flew, and no episode may
+    be given twice (the same flight in two files)."""
     tally: dict[tuple[str, str], dict[str, list[int]]] = {}
-    for tree, row, flight_model, outcome in episodes:
+    seen: set[tuple[str, ...]] = set()
+    for tree, row, flight_model, outcome, scenario, seed in episodes:
+        if (tree, flight_model, scenario, seed) in seen:
+            raise StandingError(f"{tree}: {flight_model} episode {scenario} seed {seed} is "
+                                f"given twice")
+        seen.add((tree, flight_model, scenario, seed))
         cell = tally.setdefault((flight_model, tree), {}).setdefault(row, [0, 0])
         cell[0] += outcome == "success"
         cell[1] += 1
@@ -63,6 +70,9 @@ def standings(episodes: Sequence[tuple[str, str, str, str]], against: Sequence[s
         if missing:
             raise StandingError(f"{missing[0]}: no {model} episodes of this reference tree")
         rows = list(refs[0])
+        for name, ref in zip(against, refs, strict=True):
+            if set(ref) != set(rows):
+                raise StandingError(f"{name}: flew other rows than {against[0]} on {model}")
         best_row = {r: max(ref[r][0] / ref[r][1] for ref in refs) for r in rows}
         better = max(_pooled(ref) for ref in refs)
         for (m, tree), mine in tally.items():

@@ -9,7 +9,7 @@ from baselines import standing
 
 def flights(tree, model, rates):
     """Ten episodes a row, ``rates[row]`` of them successes."""
-    return [(tree, row, model, "success" if k < won else "shot_down")
+    return [(tree, row, model, "success" if k < won else "shot_down", row, str(k))
             for row, won in rates.items() for k in range(10)]
 
 
@@ -42,23 +42,28 @@ def test_each_flight_model_is_judged_alone():
     assert "jsbsim: 0 of 1 level" in standing.to_markdown(found, ["baseline"])
 
 
-@pytest.mark.parametrize("episodes, says", [
-    (flights("pick", "kinematic", {"f1": 1}), "baseline: no kinematic episodes"),
+@pytest.mark.parametrize("episodes, against, says", [
+    (flights("pick", "kinematic", {"f1": 1}), ["baseline"], "baseline: no kinematic episodes"),
     (flights("baseline", "kinematic", {"f1": 1, "f2": 1}) + flights("pick", "kinematic",
                                                                      {"f1": 1}),
-     "pick: flew other rows than the references on kinematic"),
+     ["baseline"], "pick: flew other rows than the references on kinematic"),
+    (flights("baseline", "kinematic", {"f1": 1}) + flights("classify_first", "kinematic",
+                                                            {"f2": 1}),
+     ["baseline", "classify_first"], "classify_first: flew other rows than baseline on kinematic"),
+    (flights("baseline", "kinematic", {"f1": 1}) * 2, ["baseline"],
+     "baseline: kinematic episode f1 seed 0 is given twice"),
 ])
-def test_trees_that_cannot_be_judged_are_named(episodes, says):
+def test_trees_that_cannot_be_judged_are_named(episodes, against, says):
     with pytest.raises(standing.StandingError, match=says):
-        standing.standings(episodes, ["baseline"])
+        standing.standings(episodes, against)
 
 
 def test_the_cli_reads_several_files_as_one(tmp_path, capsys):
-    header = "tree,pooled_as,flight_model,outcome,seed\n"
-    (tmp_path / "refs.csv").write_text(header + "baseline,f1,jsbsim,success,0\n"
-                                       "baseline,f1,jsbsim,timeout,1\n")
-    (tmp_path / "pick.csv").write_text(header + "pick,f1,jsbsim,success,0\n"
-                                       "pick,f1,jsbsim,success,1\n")
+    header = "tree,scenario,pooled_as,flight_model,outcome,seed\n"
+    (tmp_path / "refs.csv").write_text(header + "baseline,f1,f1,jsbsim,success,0\n"
+                                       "baseline,f1,f1,jsbsim,timeout,1\n")
+    (tmp_path / "pick.csv").write_text(header + "pick,f1,f1,jsbsim,success,0\n"
+                                       "pick,f1,f1,jsbsim,success,1\n")
     assert standing.main([str(tmp_path / "pick.csv"), str(tmp_path / "refs.csv"),
                           "--against", "baseline"]) == 0
     out = capsys.readouterr().out
