@@ -221,18 +221,22 @@ def read_records(path: Path) -> list[dict[str, Any]]:
         return []
     try:
         records = json.loads(path.read_text())
-        if isinstance(records, list) and all("scenario" in r and "seed" in r for r in records):
+        if isinstance(records, list) and all(
+                isinstance(r, dict) and {"scenario", "seed"} <= r.keys() for r in records):
             return records
-    except (json.JSONDecodeError, TypeError, UnicodeDecodeError):
+    except (json.JSONDecodeError, UnicodeDecodeError):
         pass
     raise GEError(f"{path}: not the runs.json of an experiment; move it away or pass another --out")
 
 
 def merged(earlier: list[dict[str, Any]], records: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The earlier records with this command's runs in place of theirs, by scenario and seed."""
+    """The earlier records with this command's runs in place of theirs (by scenario and seed),
+    scenarios in the order they first came, seeds ascending."""
     ran = {(r["scenario"], r["seed"]) for r in records}
     kept = [r for r in earlier if (r["scenario"], r["seed"]) not in ran]
-    return sorted(kept + records, key=lambda r: (str(r["scenario"]), r["seed"]))
+    order = {scenario: i for i, scenario in enumerate(dict.fromkeys(r["scenario"]
+                                                                      for r in kept + records))}
+    return sorted(kept + records, key=lambda r: (order[r["scenario"]], r["seed"]))
 
 
 if __name__ == "__main__":

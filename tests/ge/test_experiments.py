@@ -92,6 +92,30 @@ def test_a_seed_range_runs_those_seeds_only(tmp_path, capsys):
         assert "--seeds" in capsys.readouterr().err
 
 
+def test_records_merge_in_the_order_the_scenarios_came():
+    from ge.experiments import merged
+
+    earlier = [{"scenario": "scenario2", "seed": 1}, {"scenario": "scenario10", "seed": 1},
+               {"scenario": "scenario10", "seed": 2, "old": True}]
+    now = [{"scenario": "scenario10", "seed": 2}, {"scenario": "scenario2", "seed": 2}]
+    assert merged(earlier, now) == [
+        {"scenario": "scenario2", "seed": 1}, {"scenario": "scenario2", "seed": 2},
+        {"scenario": "scenario10", "seed": 1}, {"scenario": "scenario10", "seed": 2}]
+    assert merged([], now) == now  # a first command keeps its own order
+
+
+def test_a_runs_json_of_other_records_is_refused(tmp_path):
+    from ge.errors import GEError
+    from ge.experiments import read_records
+
+    path = tmp_path / "runs.json"
+    assert read_records(path) == []
+    for text in ['["scenario seed"]', '{"scenario": 1, "seed": 1}', '[{"seed": 1}]']:
+        path.write_text(text)
+        with pytest.raises(GEError, match="not the runs.json of an experiment"):
+            read_records(path)
+
+
 def test_a_folder_that_cannot_be_used_is_one_line_before_any_run(tmp_path, capsys):
     from ge.experiments import main
 
