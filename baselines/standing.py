@@ -7,9 +7,10 @@ the best reference on that row.
     python -m baselines.standing runs/suite/episodes.csv --against baseline classify_first
 
 Several ``episodes.csv`` files are read as one (a tree flown alone beside the references' own
-flight of the same episodes); an episode in two of them is refused, not counted twice. Rows are the ``pooled_as`` labels of ``baselines.compare``; pooling
-rows (``suite v1 (all 15)``, ``gen: all N sets``) are not in ``episodes.csv``, so nothing is
-counted twice. Each flight model is judged on its own.
+flight of the same episodes); an episode in two of them is refused, not counted twice. Rows are
+the ``pooled_as`` labels of ``baselines.compare``; pooling rows (``suite v1 (all 15)``,
+``gen: all N sets``) are not in ``episodes.csv``, so nothing is counted twice. Each flight model
+is judged on its own.
 """
 
 from __future__ import annotations

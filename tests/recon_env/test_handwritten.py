@@ -1,0 +1,151 @@
+"""The hand-written sets: the suite and the validation set, frozen, solvable, mostly outside
+the generator; the suite never trained, validated or picked on, the validation set never trained
+on."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from recon_env.generator import list_presets, load_distribution, outside
+from recon_env.handwritten import SUITE, VALIDATION, content_hash
+from recon_env.oracle import fly
+from recon_env.scenario import ScenarioError, load_scenario
+from recon_env.seeds import VALIDATION_SET
+
+ROOT = Path(__file__).resolve().parents[2]
+# Frozen before any tree was flown on them. Never edit a version's hashes: a changed set is a
+# new version folder (recon_env/SET/vN) with its own entry here, the old one kept beside it.
+FROZEN = {
+    "suite": {
+        "v1": {
+            "airborne_start_far.toml":
+                "a0f4d011d6708fa44c52d173f19f6914078057908cd5b049ddde6b27c6bb0aed",
+            "area_off_route.toml":
+                "d7589e4aefa58a41e2afe97c60b6360bfd651a8165092fe6d293e36c06c7eace",
+            "big_area_short_sensor.toml":
+                "8e1495fd03aafae372fc217eaf228d015899f5bfbfb2407ed1d27db518bf8f73",
+            "deep_strike.toml":
+                "bc7ce49c451e56b5a2ddc533e8c2d7508a2f5d4a834f4b79a6ec7cee7b91f179",
+            "fast_fighter_over_area.toml":
+                "5c74990a1950dc5b19922e473db566da12dc0d7128baec4acb078743d0b29ccb",
+            "fighters_near_home.toml":
+                "c94d24d743c17b162fea7cc150b4c6561cf45c7a171b693cf324e67a0a7dd9a0",
+            "guarded_target_deep.toml":
+                "e638e3c27dbe8e346f6aa30523577a3475808149588fea9fd115b2a2348b6e39",
+            "long_dwell.toml":
+                "397ada469655654940391a89af1c1fff5ec2322016400c8346af79f64acda210",
+            "narrow_field_of_view.toml":
+                "f2ba1b9b96ae6d1f9b70eacbafef615ccc6248560850a876c9d94cbdc7aa1b09",
+            "narrow_sensor_only.toml":
+                "c2db9c12871866f4c2f6c225c7c0ec7f784e39ebc6ab28afe4f23474226fe0cd",
+            "sam_belt_wide.toml":
+                "25d64f647b771703b14a9583fa9ae2b97af0784123aec0bc4d3f8f53487d1034",
+            "sam_on_area_edge.toml":
+                "13b5f862adf382da0a67c20984b45731ffaba0cb68cf7718d39aba2ad2bc3859",
+            "short_comms.toml":
+                "f3a966479cd5ea697d9842bebbd12841a72b2b89630061729d0776c45cfc412c",
+            "tight_fuel_detour_route.toml":
+                "31f88efdd2c1df2bf1771fa6d1f5345bb5938afd39ee1cbb524b29f78d7b6876",
+            "tight_time.toml":
+                "8ca896b57aeef00b67ccfc20fd2d1de87e5e68c5015457f82c04510ca8c1c80c",
+        },
+    },
+    "validation": {
+        "v1": {
+        },
+    },
+}
+SETS = {"suite": SUITE, "validation": VALIDATION}
+ORACLE_SEEDS = {"suite": range(10), "validation": range(VALIDATION_SET.start,
+                                                        VALIDATION_SET.start + 10)}
+FILES = [(name, path) for name, hand in SETS.items() for path in hand.files()]
+
+
+@pytest.mark.parametrize("name", SETS)
+def test_every_version_is_frozen_by_content(name):
+    hand = SETS[name]
+    assert set(hand.versions()) == set(FROZEN[name])
+    for version, hashes in FROZEN[name].items():
+        assert {p.name: content_hash(p) for p in hand.files(version)} == hashes, (
+            f"{name} {version} changed: make a new version instead (docs/{name}.md)")
+
+
+@pytest.mark.parametrize("name", SETS)
+def test_current_version_has_a_dozen_tagged_missions(name):
+    hand = SETS[name]
+    scenarios = hand.load()
+    assert len(scenarios) >= 12
+    for path, sc in zip(hand.files(), scenarios, strict=True):
+        assert sc.kind == f"{name}:{path.stem}" and sc.name == sc.kind and sc.description
+
+
+@pytest.mark.parametrize("name", SETS)
+def test_at_least_half_lie_outside_every_training_preset(name):
+    presets = [load_distribution(p) for p in list_presets()]
+    scenarios = SETS[name].load()
+    out = [sc.name for sc in scenarios if all(outside(d, sc) for d in presets)]
+    assert len(out) >= len(scenarios) / 2, f"only {out} lie outside every preset"
+
+
+def test_no_file_is_in_both_sets():
+    assert not ({content_hash(p) for p in SUITE.files()}
+                & {content_hash(p) for p in VALIDATION.files()})
+
+
+@pytest.mark.parametrize(("name", "path"), FILES, ids=lambda x: getattr(x, "stem", x))
+def test_the_oracle_solves_each_file_in_at_least_half_its_seeds(name, path):
+    wins = sum(fly(path, seed).outcome == "success" for seed in ORACLE_SEEDS[name])
+    assert wins >= 5, f"{path.name}: the oracle succeeded on {wins} of 10 seeds"
+
+
+def test_validation_files_load_by_name_with_or_without_the_version():
+    path = VALIDATION.files()[0]
+    by_file = load_scenario(path)
+    assert VALIDATION.names()[0] == f"validation:{VALIDATION.current}/{path.stem}"
+    assert load_scenario(VALIDATION.names()[0]) == by_file
+    assert load_scenario(f"validation:{path.stem}") == by_file
+
+
+@pytest.mark.parametrize(("name", "needle"), [
+    ("validation:no_such_mission", "validation:no_such_mission: no such validation file (files: "),
+    ("validation:v9/x", "validation 'v9': no such version (versions: v1"),
+])
+def test_an_unknown_validation_name_is_a_one_line_error(name, needle):
+    with pytest.raises(ScenarioError, match="^" + needle.replace("(", r"\(")):
+        load_scenario(name)
+
+
+def _strings(value):
+    if isinstance(value, str):
+        yield value
+    elif isinstance(value, dict):
+        for v in value.values():
+            yield from _strings(v)
+    elif isinstance(value, list):
+        for v in value:
+            yield from _strings(v)
+
+
+def _config_files():
+    return sorted(p for folder in ("ge/configs", "baselines/configs", "examples")
+                  for p in (ROOT / folder).rglob("*.toml"))
+
+
+def test_no_training_validation_or_report_config_references_the_suite():
+    suite = {h for hashes in FROZEN["suite"].values() for h in hashes.values()}
+    assert _config_files()
+    for config in _config_files():
+        for text in _strings(tomllib.loads(config.read_text())):
+            assert not text.startswith("suite:"), f"{config}: names suite mission {text}"
+            for candidate in (config.parent / text, ROOT / text):
+                if candidate.suffix == ".toml" and candidate.is_file():
+                    assert content_hash(candidate) not in suite, (
+                        f"{config}: {text} is a suite file")
+                    try:
+                        kind = load_scenario(candidate).kind
+                    except ScenarioError:  # another config, not a scenario
+                        continue
+                    assert not kind.startswith("suite:"), f"{config}: {text} is a suite copy"
