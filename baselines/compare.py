@@ -12,8 +12,10 @@ paths, ``NAME~K`` variants or ``gen:PRESET~K`` generator draws; ``--generated PR
 adds COUNT generator draws from FIRST, draw k flown on episode seed k (as GE's generator
 families pair them), in one pooled row, and several of them a further row pooling them all
 (``gen: all N sets``); ``--suite [VERSION]`` adds the
-out-of-family suite (:mod:`recon_env.suite`: a row per file and one pooling them; for reports
-only, never for choosing a tree or a setting); ``--heldout N`` adds N held-out variants of each
+out-of-family suite (:mod:`recon_env.handwritten`: a row per file and one pooling them; for
+reports only, never for choosing a tree or a setting), ``--validation-set [VERSION]`` the
+validation set alike (for picking and designating, on seeds from 1,000,000: ``--first-seed``);
+``--heldout N`` adds N held-out variants of each
 (:mod:`recon_env.variants`), each played on ``--heldout-seeds M`` seeds (default: ``--seeds``).
 Every tree plays the same seeds. Episodes run in a process pool with one warm env per worker
 and (scenario, flight model). On the kinematic model a tree flies by the compiled episode
@@ -63,10 +65,9 @@ import bt
 import recon_env
 from baselines import breakdown, load_tree, tree_path
 from ge.fitnesses.runner import EpisodeRunner, unavailable
+from recon_env.handwritten import SUITE, VALIDATION, HandWrittenSet
 from recon_env.mission import MissionRecord
 from recon_env.scenario import Scenario, ScenarioError
-from recon_env.suite import CURRENT as SUITE_CURRENT
-from recon_env.suite import load_suite
 from recon_env.variants import heldout_variants
 
 OUTCOME_COLUMNS = ("success", "shot_down", "crashed", "fuel_out", "timeout", "aborted")
@@ -452,11 +453,15 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help="shipped tree names, .bt files, ge run folders (FOLDER@evolved: its "
                          "tree as evolved, not trimmed) or ppo:FOLDER")
     ap.add_argument("--scenarios", nargs="+",
-                    help="built-in names, TOML paths, NAME~K, gen:PRESET~K (default: the "
-                         "built-ins, or none with --suite)")
-    ap.add_argument("--suite", nargs="?", const=SUITE_CURRENT, metavar="VERSION",
-                    help=f"fly the out-of-family suite (default version {SUITE_CURRENT}), a row "
+                    help="built-in names, TOML paths, NAME~K, gen:PRESET~K, validation:STEM "
+                         "(default: the built-ins, or none with --suite, --validation-set or "
+                         "--generated)")
+    ap.add_argument("--suite", nargs="?", const=SUITE.current, metavar="VERSION",
+                    help=f"fly the out-of-family suite (default version {SUITE.current}), a row "
                          "per file and one pooling them; for reports only, never for choosing")
+    ap.add_argument("--validation-set", nargs="?", const=VALIDATION.current, metavar="VERSION",
+                    help=f"fly the validation set (default version {VALIDATION.current}) alike; "
+                         "for picking and designating (episode seeds from 1000000)")
     ap.add_argument("--generated", nargs="+", default=[], metavar="PRESET:FIRST:COUNT",
                     type=lambda spec: (_draw_spec(spec), spec)[1],
                     help="generator draws FIRST.. of PRESET, draw k on seed k, pooled in one row "
@@ -500,6 +505,16 @@ def at_least(low: int) -> Callable[[str], int]:
     return parse
 
 
+def handwritten_cases(handwritten: HandWrittenSet, version: str,
+                      pools: dict[str, str]) -> list[tuple[str, Any, None]]:
+    """A case per file of a hand-written set's version, each pooled (in ``pools``) into a row
+    ``"FOLDER VERSION (all N)"``."""
+    scenarios = handwritten.load(version)
+    pools.update((sc.name, f"{handwritten.folder} {version} (all {len(scenarios)})")
+                 for sc in scenarios)
+    return [(sc.name, sc, None) for sc in scenarios]
+
+
 def _compare(args: argparse.Namespace) -> int:
     entries = load_entries(args.trees)
     for entry, spec in zip(entries, args.trees, strict=True):  # a bad tree fails here, not in
@@ -509,7 +524,8 @@ def _compare(args: argparse.Namespace) -> int:
     heldout_seeds = (None if args.heldout_seeds is None else
                      list(range(args.first_seed, args.first_seed + args.heldout_seeds)))
     names = args.scenarios if args.scenarios is not None else (
-        [] if args.suite or args.generated else recon_env.list_scenarios())
+        [] if args.suite or args.validation_set or args.generated
+        else recon_env.list_scenarios())
     cases = scenario_list(names, args.heldout, heldout_seeds)
     pools: dict[str, str] = {}
     for spec in args.generated:
@@ -517,10 +533,9 @@ def _compare(args: argparse.Namespace) -> int:
         cases += draws
         if len(args.generated) > 1:
             pools[draws[0][0]] = f"gen: all {len(args.generated)} sets"
-    if args.suite:
-        suite = load_suite(args.suite)
-        cases += [(sc.name, sc, None) for sc in suite]
-        pools = {sc.name: f"suite {args.suite} (all {len(suite)})" for sc in suite}
+    for chosen, handwritten in ((args.suite, SUITE), (args.validation_set, VALIDATION)):
+        if chosen:
+            cases += handwritten_cases(handwritten, chosen, pools)
     workers = args.workers or os.cpu_count() or 1
     result = run_comparison(entries, cases, seeds, args.flight_models, workers, pools,
                             progress=not args.quiet, gym_loop=args.gym_loop)

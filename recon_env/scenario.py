@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 BUILTIN_DIR = "scenarios"
+VALIDATION_PREFIX = "validation:"  # names a file of the validation set
 _REQUIRED = object()
 MAX_DISTANCE_M = 1.0e6  # positions, ranges and radii: within 1,000 km
 
@@ -412,8 +413,9 @@ def list_scenarios() -> list[str]:
 
 def load_scenario(name_or_path: str | Path | Scenario) -> Scenario:
     """Load a built-in scenario by name, a scenario TOML file by path, ``NAME~K``: variant K
-    of either (:mod:`recon_env.variants`), or ``gen:PRESET~K``: draw K of the mission generator
-    (:mod:`recon_env.generator`)."""
+    of either (:mod:`recon_env.variants`), ``gen:PRESET~K``: draw K of the mission generator
+    (:mod:`recon_env.generator`), or ``validation:[VERSION/]STEM``: a file of the validation set
+    (:mod:`recon_env.handwritten`)."""
     if isinstance(name_or_path, Scenario):
         return name_or_path
     text_name = str(name_or_path)
@@ -422,6 +424,10 @@ def load_scenario(name_or_path: str | Path | Scenario) -> Scenario:
     generated = generator.parse_name(text_name)
     if generated is not None:
         return generator.generate(*generated)
+    if text_name.startswith(VALIDATION_PREFIX):
+        from recon_env.handwritten import VALIDATION
+
+        return load_scenario(VALIDATION.path_of(text_name))
     base_name, tilde, variant = text_name.rpartition("~")
     if tilde and not text_name.endswith(".toml"):
         if not variant.isdigit():

@@ -59,10 +59,12 @@ from recon_env.generator import (
     parse_name,
     template_of,
 )
+from recon_env.scenario import VALIDATION_PREFIX
 from recon_env.seeds import (
     GENERATOR_REPORT,
     GENERATOR_TRAIN,
     GENERATOR_VALIDATION,
+    VALIDATION_SET,
     VARIANT_HELDOUT,
 )
 from recon_env.variants import FAMILY, family_member
@@ -354,11 +356,13 @@ def settings(cfg: RunConfig) -> ReconSettings:
 
 def _check_within(cfg: RunConfig, key: str, seeds: Sequence[int], allowed: range,
                   use: str) -> None:
-    """With a generator family, the draws of one use lie in that use's range (recon_env.seeds)."""
+    """The seeds of one use lie in that use's range (recon_env.seeds); ``use`` names it, e.g.
+    ``"generator's training"`` (with a generator family the seeds are its draws)."""
     if seeds:
+        what = "draws" if use.startswith("generator") else "seeds"
         check(allowed.start <= min(seeds) and max(seeds) < allowed.stop, cfg.path, key,
-              f"such that its draws {min(seeds)}-{max(seeds)} lie in the generator's {use} "
-              f"range {allowed.start}-{allowed.stop - 1} (recon_env.seeds)", min(seeds))
+              f"such that its {what} {min(seeds)}-{max(seeds)} lie in the {use} range "
+              f"{allowed.start}-{allowed.stop - 1} (recon_env.seeds)", min(seeds))
 
 
 def generator_family(name: str) -> bool:
@@ -419,6 +423,12 @@ class ReconPlugin:
         check(not s.validation_scenarios or e.validation_episodes > 0, p,
               "[fitness] validation_scenarios", "empty without [evaluation] validation_episodes",
               list(s.validation_scenarios))
+        held = [name for name in s.scenarios if name.startswith(VALIDATION_PREFIX)]
+        check(not held, p, "[fitness] scenarios", "free of the validation set (it picks, it is "
+              "never trained on)", held)
+        if any(name.startswith(VALIDATION_PREFIX) for name in s.validation_scenarios):
+            _check_within(cfg, "[evaluation] validation_seed", e.validation_seeds(),
+                          VALIDATION_SET, "validation set's episode")
         listed = (*s.scenarios, *s.validation_scenarios)
         families = [name for name in listed if name.endswith(FAMILY)]
         generated = [name for name in families if generator_family(name)]
@@ -436,14 +446,14 @@ class ReconPlugin:
         last = e.last_seed(cfg.run.generations)
         if generated:  # the draw number is the seed: each use keeps to its range of draws
             _check_within(cfg, "[evaluation] seed", range(e.seed, last + 1), GENERATOR_TRAIN,
-                          "training")
+                          "generator's training")
             if s.stratify:
                 _check_stratified(cfg, s, range(e.seed, last + 1))
             _check_within(cfg, "[evaluation] validation_seed", e.validation_seeds(),
-                          GENERATOR_VALIDATION, "validation")
+                          GENERATOR_VALIDATION, "generator's validation")
             _check_within(cfg, "[fitness] test_seed",
                           range(s.test_seed, s.test_seed + s.test_episodes), GENERATOR_REPORT,
-                          "report")
+                          "generator's report")
         elif families:
             top = e.validation_seed + e.validation_episodes - 1 if e.validation_episodes else last
             heldout = VARIANT_HELDOUT.start

@@ -204,21 +204,24 @@ def test_chosen_baseline_flies_like_variant_b():
         bt.parse(load_tree("variant_b_root_reset")))
 
 
-def test_compare_flies_the_suite_with_a_pooled_row(tmp_path):
+@pytest.mark.parametrize(("flag", "folder"), [("--suite", "suite"),
+                                              ("--validation-set", "validation")])
+def test_compare_flies_a_handwritten_set_with_a_pooled_row(tmp_path, flag, folder):
     import csv
 
-    from recon_env.suite import load_suite
+    from recon_env.handwritten import SUITE, VALIDATION
 
-    suite = load_suite()
-    assert main(["--trees", "baseline", "--suite", "--seeds", "1", "--workers", "1",
-                 "--out", str(tmp_path)]) == 0
+    scenarios = {"suite": SUITE, "validation": VALIDATION}[folder].load()
+    assert main(["--trees", "baseline", flag, "--seeds", "1", "--first-seed", "1000000",
+                 "--workers", "1", "--quiet", "--out", str(tmp_path)]) == 0
     rows = list(csv.DictReader((tmp_path / "compare.csv").open()))
-    assert [r["scenario"] for r in rows] == [sc.name for sc in suite] + [
-        f"suite v1 (all {len(suite)})"]
-    assert int(rows[-1]["episodes"]) == len(suite)
+    assert [r["scenario"] for r in rows] == [sc.name for sc in scenarios] + [
+        f"{folder} v1 (all {len(scenarios)})"]
+    assert int(rows[-1]["episodes"]) == len(scenarios)
     assert sum(int(r["n_success"]) for r in rows[:-1]) == int(rows[-1]["n_success"])
-    kinds = {r["kind"] for r in csv.DictReader((tmp_path / "episodes.csv").open())}
-    assert kinds == {sc.kind for sc in suite}
+    episodes = list(csv.DictReader((tmp_path / "episodes.csv").open()))
+    assert {r["kind"] for r in episodes} == {sc.kind for sc in scenarios}
+    assert {r["seed"] for r in episodes} == {"1000000"}
 
 
 def test_the_gym_loop_and_the_compiled_runner_write_the_same_episodes(tmp_path):

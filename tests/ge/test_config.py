@@ -141,6 +141,26 @@ def test_bad_config_names_file_and_key(data, needle):
     assert needle in str(info.value)
 
 
+def test_the_validation_set_picks_on_its_own_seeds_and_is_never_trained_on():
+    from recon_env.handwritten import VALIDATION
+
+    name = VALIDATION.names()[0]
+    base = {"grammar": {"file": "recon"}, "evaluation": {"episodes": 2}}
+    picked = parse_config({**base, "evaluation": {
+        "episodes": 2, "validation_episodes": 5, "validation_seed": 1_000_000}, "fitness": {
+        "kind": "rollout", "scenarios": ["gen:hard~*"], "validation_scenarios": [name]}},
+        "c.toml")
+    assert picked.fitness.settings["validation_scenarios"] == [name]
+    with pytest.raises(ConfigError, match=r"c\.toml: \[fitness\] scenarios must be free of "
+                       "the validation set"):
+        parse_config({**base, "fitness": {"kind": "rollout", "scenarios": [name]}}, "c.toml")
+    with pytest.raises(ConfigError, match=r"\[evaluation\] validation_seed must be such that its "
+                       "seeds 900-904 lie in the validation set's episode range 1000000-1999999"):
+        parse_config({**base, "evaluation": {"episodes": 2, "validation_episodes": 5},
+                      "fitness": {"kind": "rollout", "scenarios": ["scenario1"],
+                                  "validation_scenarios": [name]}}, "c.toml")
+
+
 def test_a_config_without_fitness_names_the_missing_table():
     with pytest.raises(ConfigError, match=r"c.toml: missing table \[fitness\]"):
         parse_config({"grammar": {"file": "santafe"}}, "c.toml")

@@ -55,6 +55,44 @@ FROZEN = {
     },
     "validation": {
         "v1": {
+            "deep_airborne_start.toml":
+                "1a692aec0c469dabadf2360ad0764695a62c28f6f3066c8c2a39706635f62122",
+            "detect_far_classify_close.toml":
+                "3b14bac733023fcf362c895c85eb532511bfa2d931e7ae75d76b1e93652cb8fb",
+            "far_area_high_transit.toml":
+                "1dd6023194d3fbb484d582fe46afd1735228a7be88fecd8147cf9202d2ab15d1",
+            "fast_interceptor_loop.toml":
+                "46f92ae3294e94363066ebf7534bfde636e094dd5b7c506eed36e9f35f292ccb",
+            "fighter_swarm.toml":
+                "32eee4d7ce1115805b521f6e0bb3944ff1e6462190ae012049c6b5b2eaf4c4ec",
+            "giant_area_long_sensor.toml":
+                "93cb52899ac03f6e7127c47e4bccd219c4f395bbf2b8a59e889518ebf8598b8e",
+            "guarded_target_twin_sites.toml":
+                "38b8a78caff1077eee2e4e5c7dd95a21732df2bf34479e516391d2ed4ddb7155",
+            "layered_defences.toml":
+                "824dad9b88d0a30424bf13133119fcb45d256ef9f79be8d68253b928ce9d1daf",
+            "long_uplink_far_area.toml":
+                "b2b750ad06d4a1e2f5fda54281fd1951b81d87cfeba6902e2ea27d2bdae9f180",
+            "low_level_under_high_patrol.toml":
+                "e51602a62b77bee512a6c96c9a7a4bf3dbea03cae7b37c19925cb4a47c4d0146",
+            "narrow_fov_no_wide_dwell.toml":
+                "b8e42a48f0d45a3667f65f5c7861af92f39ce5f20124979d43a03c196608aeb0",
+            "report_near_home_only.toml":
+                "90a78e48b265c688d728e521cbc3ffc4f398b61a40dc838427f067e88fe615c2",
+            "roaming_sams.toml":
+                "99d667fe7bbd857479261f0fcfc189ae1c13744b8dd57a0e12d43f760f39ed15",
+            "route_circuit_past_area.toml":
+                "d02fd849ba66998a44b099acb4239eca186df63a3e382ac47feb82584df7aac2",
+            "sam_corridor.toml":
+                "c5e5673e00ce3a998202530235f91f1f050b6977e43f18fe8c38d1ea80567a1b",
+            "sam_ring_far_gap.toml":
+                "ea18d46372b7953a43aa6037e11294e062210f1b33a0e6a4a1509a1883239f97",
+            "sites_inside_area.toml":
+                "61646bf91071a8db578d35ee072f9d24eb5ce87534836a279a2f4fd859c4a179",
+            "tight_clock.toml":
+                "a8e21c0cb9b47532481941f78016a61074d62e666c07862c555cc505c5c931f4",
+            "tiny_area_short_sensor.toml":
+                "eb8c4e99f6c7e3ee22a2122f3428d6f9e528b5d135aa8354e04ea626280001d5",
         },
     },
 }
