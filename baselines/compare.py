@@ -14,7 +14,8 @@ families pair them), in one pooled row, and several of them a further row poolin
 (``gen: all N sets``); ``--suite [VERSION]`` adds the
 out-of-family suite (:mod:`recon_env.handwritten`: a row per file and one pooling them; for
 reports only, never for choosing a tree or a setting), ``--validation-set [VERSION]`` the
-validation set alike (for picking and designating, on seeds from 1,000,000: ``--first-seed``);
+validation set alike (for picking and designating, on its own seeds, 1,000,000 up: set
+``--first-seed``; other seeds are refused);
 ``--heldout N`` adds N held-out variants of each
 (:mod:`recon_env.variants`), each played on ``--heldout-seeds M`` seeds (default: ``--seeds``).
 Every tree plays the same seeds. Episodes run in a process pool with one warm env per worker
@@ -68,6 +69,7 @@ from ge.fitnesses.runner import EpisodeRunner, unavailable
 from recon_env.handwritten import SUITE, VALIDATION, HandWrittenSet
 from recon_env.mission import MissionRecord
 from recon_env.scenario import Scenario, ScenarioError
+from recon_env.seeds import VALIDATION_SET, VALIDATION_SET_DESIGNATION_FIRST
 from recon_env.variants import heldout_variants
 
 OUTCOME_COLUMNS = ("success", "shot_down", "crashed", "fuel_out", "timeout", "aborted")
@@ -461,7 +463,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                          "per file and one pooling them; for reports only, never for choosing")
     ap.add_argument("--validation-set", nargs="?", const=VALIDATION.current, metavar="VERSION",
                     help=f"fly the validation set (default version {VALIDATION.current}) alike; "
-                         "for picking and designating (episode seeds from 1000000)")
+                         f"for picking and designating, on its own episode seeds "
+                         f"{VALIDATION_SET.start}-{VALIDATION_SET.stop - 1} (a designation: "
+                         f"--first-seed {VALIDATION_SET_DESIGNATION_FIRST})")
     ap.add_argument("--generated", nargs="+", default=[], metavar="PRESET:FIRST:COUNT",
                     type=lambda spec: (_draw_spec(spec), spec)[1],
                     help="generator draws FIRST.. of PRESET, draw k on seed k, pooled in one row "
@@ -484,6 +488,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help="fly every tree by the gym loop (the reference path), not the compiled "
                          "episode runner")
     args = ap.parse_args(argv)
+    last = args.first_seed + max(args.seeds, args.heldout_seeds or 0) - 1
+    if args.validation_set and not (VALIDATION_SET.start <= args.first_seed
+                                    and last < VALIDATION_SET.stop):
+        ap.error(f"--validation-set flies episode seeds {VALIDATION_SET.start}-"
+                 f"{VALIDATION_SET.stop - 1} (recon_env.seeds.VALIDATION_SET), not "
+                 f"{args.first_seed}-{last}: set --first-seed (a designation: "
+                 f"{VALIDATION_SET_DESIGNATION_FIRST}); fly the suite in another command")
     try:
         return _compare(args)
     except (ScenarioError, FileNotFoundError, ModuleNotFoundError, TreeListError,
