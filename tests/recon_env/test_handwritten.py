@@ -99,7 +99,8 @@ FROZEN = {
 SETS = {"suite": SUITE, "validation": VALIDATION}
 ORACLE_SEEDS = {"suite": range(10), "validation": range(VALIDATION_SET.start,
                                                         VALIDATION_SET.start + 10)}
-FILES = [(name, path) for name, hand in SETS.items() for path in hand.files()]
+VERSIONS = [(name, version) for name, hand in SETS.items() for version in hand.versions()]
+FILES = [(name, path) for name, version in VERSIONS for path in SETS[name].files(version)]
 
 
 @pytest.mark.parametrize("name", SETS)
@@ -111,26 +112,26 @@ def test_every_version_is_frozen_by_content(name):
             f"{name} {version} changed: make a new version instead (docs/{name}.md)")
 
 
-@pytest.mark.parametrize("name", SETS)
-def test_current_version_has_a_dozen_tagged_missions(name):
+@pytest.mark.parametrize(("name", "version"), VERSIONS)
+def test_every_version_has_a_dozen_tagged_missions(name, version):
     hand = SETS[name]
-    scenarios = hand.load()
+    scenarios = hand.load(version)
     assert len(scenarios) >= 12
-    for path, sc in zip(hand.files(), scenarios, strict=True):
+    for path, sc in zip(hand.files(version), scenarios, strict=True):
         assert sc.kind == f"{name}:{path.stem}" and sc.name == sc.kind and sc.description
 
 
-@pytest.mark.parametrize("name", SETS)
-def test_at_least_half_lie_outside_every_training_preset(name):
+@pytest.mark.parametrize(("name", "version"), VERSIONS)
+def test_at_least_half_lie_outside_every_training_preset(name, version):
     presets = [load_distribution(p) for p in list_presets()]
-    scenarios = SETS[name].load()
+    scenarios = SETS[name].load(version)
     out = [sc.name for sc in scenarios if all(outside(d, sc) for d in presets)]
     assert len(out) >= len(scenarios) / 2, f"only {out} lie outside every preset"
 
 
-def test_no_file_is_in_both_sets():
-    assert not ({content_hash(p) for p in SUITE.files()}
-                & {content_hash(p) for p in VALIDATION.files()})
+def test_no_file_is_in_two_versions_or_sets():
+    hashes = [content_hash(path) for _, path in FILES]
+    assert len(hashes) == len(set(hashes))
 
 
 @pytest.mark.parametrize(("name", "path"), FILES, ids=lambda x: getattr(x, "stem", x))
