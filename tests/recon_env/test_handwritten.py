@@ -94,6 +94,48 @@ FROZEN = {
             "tiny_area_short_sensor.toml":
                 "eb8c4e99f6c7e3ee22a2122f3428d6f9e528b5d135aa8354e04ea626280001d5",
         },
+        "v2": {
+            "airborne_start_beyond_area.toml":
+                "9f6adb49b26f7528da2b361fa12b39e1bed81998dc38fdc76665fae7f254b0da",
+            "area_ringed_by_sams.toml":
+                "df3c718107ab6893491e2665fc1cc3f5c4a69f4565e5c611af765b0c09c263e7",
+            "cap_over_home_base.toml":
+                "90cf748c4822d371963c6dcfe0f59eab962fc6e90242be19988d18e20df6f3b2",
+            "close_in_classify.toml":
+                "df553bc484e44336f55d218c6c89e29bcdb9cdfe0ab1f2da0382241a595045e0",
+            "corridor_shadow_fighter.toml":
+                "02e030bf9ac3e4dc3349870b996cef2992540f51790b15f77f88b16e67bde53b",
+            "detour_route_short_fuel.toml":
+                "0024884f032fa0f14710e5a5b79a3f17d75b8fa1195d3240f8741ec5e92d8fb6",
+            "far_area_high_cruise.toml":
+                "0b51eb184319a32dc190440c4793a1c5f63100157f67b909d269555de55ccdb7",
+            "fighter_swarm_over_area.toml":
+                "17798a5234338cc4ac22afa4fde05d7b0f530a5e1eb316e1e0c40dbc28885a36",
+            "home_only_comms.toml":
+                "918da05fb21deb8d9186d7ea2cde442c5de84e1da8c953039f6158b4281677a5",
+            "huge_area_long_sensor.toml":
+                "52d258d426bbee50f089f217f53c2b713101012090cafaf2cb19d28185d355b7",
+            "long_stare_narrow_only.toml":
+                "2527a7ea012e2ff172c1351b90129168423f2ee1b268705a6b20cf914bed9b09",
+            "long_transmit_forward_report.toml":
+                "2d4ba971eb5946a554d462b7cb6046714c01ae82bc0b797a81164a13a1a56107",
+            "pinpoint_area_tunnel_vision.toml":
+                "6d065fd2934005f98c3ef3b208e7d57e527e19b1589abfe722c4750a72bb4d40",
+            "recover_at_other_base.toml":
+                "9ae50ca7038e4c161ffea80160485cefa80b67d375f7a31f7dc420a1246a4b96",
+            "sam_field_nine_sites.toml":
+                "02f1f5b5c60343e745f8bbf8b31b355b81d8f98537e60f1282469d3c56ad50ad",
+            "slalom_route_through_sams.toml":
+                "49ed9287d8c562dcce19f5460c88e8331953209dba070a7928d1557f94a718c0",
+            "sprint_time_limit.toml":
+                "94debc2f02a906bdc0ea4856d11c8af7b7042b4fb4db2bfb4564fdc8fd423a8e",
+            "standoff_sensor_exposure_scoring.toml":
+                "e28d7a3e029f6ad31dacbdc3d38e4d013ec8fbe32a90e81f5cd436a7b3c1803c",
+            "start_inside_sam_ring.toml":
+                "cf5fb2b3e80c2d37b783bad4ca63b4c5ee1297a7adad2c0b346dc05b505c6d67",
+            "target_between_two_sams.toml":
+                "be150d3a97e533149ecb3f5d23622d0fb092f7447f4aac7928541d9ae3c0d270",
+        },
     },
 }
 SETS = {"suite": SUITE, "validation": VALIDATION}
@@ -129,9 +171,11 @@ def test_at_least_half_lie_outside_every_training_preset(name, version):
     assert len(out) >= len(scenarios) / 2, f"only {out} lie outside every preset"
 
 
-def test_no_file_is_in_two_versions_or_sets():
+def test_no_file_is_in_two_versions_or_sets_and_every_name_is_unique():
     hashes = [content_hash(path) for _, path in FILES]
     assert len(hashes) == len(set(hashes))
+    names = [f"{name}:{path.stem}" for name, path in FILES]  # each file's scenario name
+    assert len(names) == len(set(names)), "a stem repeats across versions"
 
 
 @pytest.mark.parametrize(("name", "path"), FILES, ids=lambda x: getattr(x, "stem", x))
