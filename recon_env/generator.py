@@ -37,8 +37,8 @@ from typing import Any
 import numpy as np
 import tomli_w
 
-from recon_env.fuel import fuel_need
-from recon_env.scenario import Scenario, ScenarioError, _Table, parse_scenario
+from recon_env.fuel import fuel_need, level_burn_kg_s
+from recon_env.scenario import _REQUIRED, Scenario, ScenarioError, _Table, parse_scenario
 
 PREFIX = "gen:"
 PRESET_DIR = "distributions"
@@ -73,9 +73,15 @@ RANGES: dict[str, dict[str, Range]] = {
 SCALARS: dict[str, dict[str, Range]] = {
     "target": {"fixed": (0.0, 1.0)},
     "start": {"at_base": (0.0, 1.0)},
-    "limits": {"min_time_limit_s": (60.0, 86400.0), "reserve_fraction": (0.0, 1.0)},
+    "limits": {"min_time_limit_s": (60.0, 86400.0), "reserve_fraction": (0.0, 1.0),
+               "bingo_burn_factor": (0.0, 2.0)},
     "ground": {"probability_kill": (0.0, 1.0)},
 }
+# Scalars a distribution file may leave out, and their values then. bingo_burn_factor 0 leaves
+# the bingo estimate's cruise burn at the scenario format's default (as every draw had before
+# the field existed); f > 0 sets it to f x the kinematic level burn at the route's last
+# altitude and the cruise speed, the altitude the aircraft flies home at.
+SCALAR_DEFAULTS: dict[tuple[str, str], float] = {("limits", "bingo_burn_factor"): 0.0}
 TEMPLATE_TABLES = {"ground": GROUND_TEMPLATES, "air": AIR_TEMPLATES}
 
 
@@ -127,8 +133,8 @@ def parse_distribution(data: dict[str, Any], source: str = "<memory>") -> Distri
     for table in sorted(set(RANGES) | set(SCALARS)):
         t = top.sub(table)
         ranges[table] = {k: _read_range(t, k, b) for k, b in RANGES.get(table, {}).items()}
-        scalars[table] = {k: t.number(k, lo=b[0], hi=b[1])
-                          for k, b in SCALARS.get(table, {}).items()}
+        scalars[table] = {k: t.number(k, SCALAR_DEFAULTS.get((table, k), _REQUIRED), lo=b[0],
+                                      hi=b[1]) for k, b in SCALARS.get(table, {}).items()}
         if table in TEMPLATE_TABLES:
             templates[table] = _read_weights(t, TEMPLATE_TABLES[table])
         t.done()
@@ -371,6 +377,10 @@ def draw_dict(dist: Distribution, number: int) -> dict[str, Any]:
     data["limits"] = {"time_limit_s": round(max(limits["min_time_limit_s"],
                                                 time_factor * need.time_s), 1),
                       "reserve_fuel_kg": round(limits["reserve_fraction"] * need.need_kg, 1)}
+    if limits["bingo_burn_factor"] > 0:
+        burn = level_burn_kg_s(data["route"]["waypoints"][-1][2],
+                               data["agent"]["cruise_speed_mps"])
+        data["limits"]["cruise_burn_kg_s"] = round(limits["bingo_burn_factor"] * burn, 4)
     return data
 
 

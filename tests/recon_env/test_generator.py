@@ -126,6 +126,41 @@ def test_fuel_margin_follows_the_distribution():
         assert lo - 0.01 <= margin <= hi + 0.01
 
 
+# sha256 of the TOML of draws 0, 1, 2, 1,000,000 and 2,000,000 of every built-in preset, taken
+# before bingo_burn_factor existed: a new optional field must leave old draws as they were.
+PRESET_DRAWS_SHA256 = "ff55aad30932123ce10b0be44f0d19fc80d76d8e6801ccd2b17180e376a92fc0"
+
+
+def test_the_built_in_presets_draw_what_they_drew_before():
+    import hashlib
+
+    import tomli_w
+
+    digest = hashlib.sha256()
+    for preset in list_presets():
+        dist = load_distribution(preset)
+        for k in (0, 1, 2, 1_000_000, 2_000_000):
+            digest.update(tomli_w.dumps(draw_dict(dist, k)).encode())
+    assert digest.hexdigest() == PRESET_DRAWS_SHA256
+
+
+def test_bingo_burn_factor_sets_the_bingo_burn_from_the_route_altitude_and_nothing_else():
+    from recon_env.fuel import level_burn_kg_s
+
+    data = preset_dict()
+    data["limits"]["bingo_burn_factor"] = 1.05
+    fitted = parse_distribution(data, "fitted.toml")
+    plain = load_distribution("default")
+    for k in range(20):
+        a, b = draw_dict(plain, k), draw_dict(fitted, k)
+        burn = b["limits"].pop("cruise_burn_kg_s")
+        assert a == b and "cruise_burn_kg_s" not in a["limits"]
+        altitude, speed = a["route"]["waypoints"][-1][2], a["agent"]["cruise_speed_mps"]
+        assert burn == pytest.approx(1.05 * level_burn_kg_s(altitude, speed), abs=1e-4)
+        assert parse_scenario({**b, "limits": {**b["limits"], "cruise_burn_kg_s": burn}},
+                              "x").limits.cruise_burn_kg_s == burn
+
+
 def test_belt_has_a_gap_and_guarded_target_is_inside_its_ring():
     belts = guards = 0
     for k in range(400):
@@ -148,6 +183,7 @@ def test_belt_has_a_gap_and_guarded_target_is_inside_its_ring():
     (("ground", "templates"), {"none": 0.0}, "ground.templates"),
     (("ground", "templates"), {"moat": 1.0}, "moat"),
     (("start", "at_base"), 1.5, "start.at_base"),
+    (("limits", "bingo_burn_factor"), 3.0, "limits.bingo_burn_factor"),
 ])
 def test_bad_distribution_names_the_field(field, value, match):
     data = preset_dict()
