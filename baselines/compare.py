@@ -491,10 +491,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     last = args.first_seed + max(args.seeds, args.heldout_seeds or 0) - 1
     if args.validation_set and not (VALIDATION_SET.start <= args.first_seed
                                     and last < VALIDATION_SET.stop):
-        ap.error(f"--validation-set flies episode seeds {VALIDATION_SET.start}-"
-                 f"{VALIDATION_SET.stop - 1} (recon_env.seeds.VALIDATION_SET), not "
-                 f"{args.first_seed}-{last}: set --first-seed (a designation: "
-                 f"{VALIDATION_SET_DESIGNATION_FIRST}); fly the suite in another command")
+        print(f"error: --validation-set flies episode seeds {VALIDATION_SET.start}-"
+              f"{VALIDATION_SET.stop - 1} (recon_env.seeds.VALIDATION_SET), not "
+              f"{args.first_seed}-{last}: set --first-seed (a designation: "
+              f"{VALIDATION_SET_DESIGNATION_FIRST}); fly the suite in another command",
+              file=sys.stderr)
+        return 2
     try:
         return _compare(args)
     except (ScenarioError, FileNotFoundError, ModuleNotFoundError, TreeListError,

@@ -225,12 +225,11 @@ def test_compare_flies_a_handwritten_set_with_a_pooled_row(tmp_path, flag, folde
 
 
 def test_compare_flies_the_validation_set_only_on_its_own_seeds(tmp_path, capsys):
-    with pytest.raises(SystemExit) as info:
-        main(["--trees", "baseline", "--validation-set", "--suite", "--seeds", "50",
-              "--out", str(tmp_path)])
-    assert info.value.code == 2
+    assert main(["--trees", "baseline", "--validation-set", "--suite", "--seeds", "50",
+                 "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert "--validation-set flies episode seeds 1000000-1999999 (recon_env.seeds" in err
+    assert err.count("\n") == 1 and err.startswith(
+        "error: --validation-set flies episode seeds 1000000-1999999 (recon_env.seeds")
     assert "not 0-49: set --first-seed (a designation: 1100000)" in err
     assert not (tmp_path / "compare.csv").exists()
 
