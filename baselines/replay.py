@@ -15,6 +15,7 @@ tree itself coloured by how often each node was ticked in the episode: ``_tree.d
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -86,8 +87,11 @@ class GifFrames:
 
 
 def _stem(tree_name: str, scenario: str, seed: int, flight_model: str) -> str:
-    scenario_name = Path(scenario).stem if scenario.endswith(".toml") else scenario
-    return f"{tree_name}_{scenario_name}_seed{seed}_{flight_model}".replace(" ", "_")
+    """The files' common name: folders and ``.toml`` dropped from the scenario's name and
+    every other character that is not a word character, ``~`` or ``-`` made ``_``
+    (``gen:dists/x.toml~3`` -> ``gen_x~3``), so the name is one file in ``--out``."""
+    scenario_name = re.sub(r"[^:/]*/", "", scenario).replace(".toml", "")
+    return re.sub(r"[^\w~-]+", "_", f"{tree_name}_{scenario_name}_seed{seed}_{flight_model}")
 
 
 def replay(tree: str, scenario: str, seed: int, out: str | Path,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from importlib import resources
+
 import pytest
 from PIL import Image
 
@@ -101,3 +103,16 @@ def test_replay_cli_refuses_bad_seeds_and_an_out_that_is_a_file(tmp_path, capsys
                  "--out", str(target)]) == 2
     assert "is a file, not a folder" in capsys.readouterr().err
     assert target.read_text() == "keep me"
+
+
+
+def test_files_of_a_generated_mission_land_in_out_whatever_its_name(tmp_path, tree_file):
+    dist = tmp_path / "dists.d" / "mine.toml"
+    dist.parent.mkdir()
+    dist.write_text((resources.files("recon_env") / "distributions" / "easy.toml").read_text())
+    out = tmp_path / "out"
+    done = replay(str(tree_file), f"gen:{dist}~2", 0, out, gif_frames=2)
+    stem = "recon_tree_gen_mine~2_seed0_kinematic"
+    assert (done.png, done.gif, done.acmi) == tuple(out / f"{stem}.{k}" for k in ("png", "gif",
+                                                                                   "acmi"))
+    assert all(p.is_file() and p.name.startswith(stem) for p in out.iterdir())
