@@ -254,9 +254,12 @@ class MapRenderer:
         draw.text((x, y + 3), "search area", fill=SEARCH_EDGE, font=self._small, anchor="mt")
         rings = Image.new("RGBA", img.size, (0, 0, 0, 0))
         ring_draw = ImageDraw.Draw(rings)
-        for g in w.ground:
-            radii = (g.spec.detection_radius, g.spec.tracking_radius, g.spec.engagement_radius)
-            for radius, colour, alpha in zip(radii, RING_COLOURS, RING_ALPHA, strict=True):
+        # ring by ring, not site by site: a fill replaces the layer's pixels, so a site's
+        # detection ring drawn after its neighbour's engagement ring would hide it
+        for level, (colour, alpha) in enumerate(zip(RING_COLOURS, RING_ALPHA, strict=True)):
+            for g in w.ground:
+                radius = (g.spec.detection_radius, g.spec.tracking_radius,
+                          g.spec.engagement_radius)[level]
                 self._circle(ring_draw, g.east, g.north, radius, fill=(*colour, alpha),
                              outline=(*colour, 200), width=1)
         img.paste(Image.alpha_composite(img.convert("RGBA"), rings).convert("RGB"))

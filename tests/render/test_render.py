@@ -188,3 +188,29 @@ def test_parallel_env_renders_every_blue_aircraft():
     aircraft = colour_mask(frame, AIRCRAFT)
     for b in env.world.blues:
         assert near(aircraft, renderer.to_pixel(b.state.east, b.state.north), 6), b.name
+
+
+
+def test_every_engagement_ring_shows_through_its_neighbours_outer_rings():
+    """Sites overlapping as in a belt: the middle of each site's engagement ring is drawn red,
+    though the next site's detection and tracking rings cover it."""
+    from recon_env.generator import draw_dict, load_distribution
+    from recon_env.scenario import parse_scenario
+
+    data = draw_dict(load_distribution("easy"), 0)
+    e, n = (c / 2 for c in data["search_area"]["center_m"])
+    data["air_threats"] = []
+    data["ground_threats"] = [
+        {"name": f"sam-{i}", "east_m": e + 5000.0 * i, "north_m": n, "detection_radius_m": 12000.0,
+         "tracking_radius_m": 8000.0, "engagement_radius_m": 3000.0,
+         "kill": {"model": "exposure", "seconds": 20.0}} for i in range(3)]
+    env = gym.make("Recon-v0", scenario=parse_scenario(data, "belt"), render_mode="rgb_array")
+    env.reset(seed=0)
+    frame, renderer = env.render(), env.unwrapped.renderer.map
+    red = (frame[..., 0].astype(int) - frame[..., 1]) > 40  # engagement red, not orange
+    for i in range(3):  # most of the disc inside 0.8 of the ring (a route may cross it)
+        x, y = renderer.to_pixel(e + 5000.0 * i, n)
+        r = 0.8 * 3000.0 * renderer.scale
+        yy, xx = np.ogrid[:frame.shape[0], :frame.shape[1]]
+        disc = (xx - x) ** 2 + (yy - y) ** 2 < r * r
+        assert red[disc].mean() > 0.8, (i, red[disc].mean())
