@@ -8,6 +8,7 @@ import tomllib
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from importlib import resources
+from pathlib import Path
 
 import gymnasium as gym
 import pytest
@@ -277,6 +278,16 @@ def oracle_share(preset: str, draws: int) -> float:
 def test_oracle_solves_most_draws_of_each_preset(preset):
     share = oracle_share(preset, 2000)
     assert share >= ORACLE_SHARE, f"{preset}: the oracle solved {share:.3f} of 2000 draws"
+
+
+TRAINING_FILES = sorted((Path(__file__).resolve().parents[2] / "baselines" / "distributions")
+                        .glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", TRAINING_FILES, ids=lambda p: p.stem)
+def test_oracle_solves_most_draws_of_each_distribution_file_configs_train_on(path):
+    share = oracle_share(str(path), 400)
+    assert share >= ORACLE_SHARE, f"{path.name}: the oracle solved {share:.3f} of 400 draws"
 
 
 @pytest.mark.slow
