@@ -5,7 +5,8 @@ Tacview ACMI file, and the mission summary.
         --flight-model jsbsim --out replays/
 
 ``--tree`` is a tree file (bt text form), a shipped baseline name or a ge run folder (as for
-:mod:`baselines.compare`). Files are named ``<tree>_<scenario>_seed<N>_<flight model>`` with
+:mod:`baselines.compare`). Files are named ``<tree>_<scenario>_seed<N>_<flight model>`` (the
+scenario's name without folders, ``.toml`` or other characters a file name should not hold) with
 ``.png`` (the last frame, 800 px), ``.gif`` (at most ``--gif-frames`` frames spread evenly over
 the episode, 480 px, about ten seconds long) and ``.acmi`` (:mod:`recon_env.tacview`), and the
 tree itself coloured by how often each node was ticked in the episode: ``_tree.dot`` always,
