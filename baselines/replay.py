@@ -88,10 +88,10 @@ class GifFrames:
 
 
 def _stem(tree_name: str, scenario: str, seed: int, flight_model: str) -> str:
-    """The files' common name: folders and ``.toml`` dropped from the scenario's name and
-    every other character that is not a word character, ``~`` or ``-`` made ``_``
-    (``gen:dists/x.toml~3`` -> ``gen_x~3``), so the name is one file in ``--out``."""
-    scenario_name = re.sub(r"[^:/]*/", "", scenario).replace(".toml", "")
+    """The files' common name: a scenario file's folders and ``.toml`` dropped, and every
+    character that is not a word character, ``~`` or ``-`` made ``_`` (``gen:dists/x.toml~3``
+    -> ``gen_x~3``, ``validation:v2/y`` -> ``validation_v2_y``): one file in ``--out``."""
+    scenario_name = re.sub(r"[^:]*?([^/:]+)\.toml", r"\1", scenario)
     return re.sub(r"[^\w~-]+", "_", f"{tree_name}_{scenario_name}_seed{seed}_{flight_model}")
 
 

@@ -8,7 +8,7 @@ import pytest
 from PIL import Image
 
 from baselines.compare import load_entry, play
-from baselines.replay import GifFrames, main, replay, summary_text
+from baselines.replay import GifFrames, _stem, main, replay, summary_text
 from recon_env import load_scenario
 
 
@@ -116,3 +116,4 @@ def test_files_of_a_generated_mission_land_in_out_whatever_its_name(tmp_path, tr
     assert (done.png, done.gif, done.acmi) == tuple(out / f"{stem}.{k}" for k in ("png", "gif",
                                                                                    "acmi"))
     assert all(p.is_file() and p.name.startswith(stem) for p in out.iterdir())
+    assert _stem("t", "validation:v2/x", 0, "jsbsim") == "t_validation_v2_x_seed0_jsbsim"
