@@ -10,6 +10,7 @@ from gymnasium.utils.passive_env_checker import env_render_passive_checker
 from pettingzoo.test import parallel_api_test
 
 import recon_env
+from recon_env.generator import draw_dict, load_distribution
 from recon_env.render import (
     AIRCRAFT,
     HEADER_HEIGHT,
@@ -20,6 +21,7 @@ from recon_env.render import (
     HumanWindow,
     MapRenderer,
 )
+from recon_env.scenario import parse_scenario
 
 
 def colour_mask(frame: np.ndarray, colour: tuple[int, int, int]) -> np.ndarray:
@@ -190,13 +192,9 @@ def test_parallel_env_renders_every_blue_aircraft():
         assert near(aircraft, renderer.to_pixel(b.state.east, b.state.north), 6), b.name
 
 
-
 def test_every_engagement_ring_shows_through_its_neighbours_outer_rings():
     """Sites overlapping as in a belt: the middle of each site's engagement ring is drawn red,
     though the next site's detection and tracking rings cover it."""
-    from recon_env.generator import draw_dict, load_distribution
-    from recon_env.scenario import parse_scenario
-
     data = draw_dict(load_distribution("easy"), 0)
     e, n = (c / 2 for c in data["search_area"]["center_m"])
     data["air_threats"] = []

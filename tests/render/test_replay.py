@@ -105,7 +105,6 @@ def test_replay_cli_refuses_bad_seeds_and_an_out_that_is_a_file(tmp_path, capsys
     assert target.read_text() == "keep me"
 
 
-
 def test_files_of_a_generated_mission_land_in_out_whatever_its_name(tmp_path, tree_file):
     dist = tmp_path / "dists.d" / "mine.toml"
     dist.parent.mkdir()
