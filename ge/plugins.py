@@ -6,7 +6,9 @@ of yours can register more) or an import path ``"module:attribute"``. The attrib
 plugin: an object with ``build(cfg) -> FitnessFunction`` and, optionally, ``check(cfg)``, which
 validates ``cfg.fitness.settings`` without building anything and raises
 :class:`~ge.errors.ConfigError` naming the file and key, and ``pick_keys`` (the settings that
-change only the final pick, so ``--reuse`` can pick again without evolving); or a plain function
+change only the final pick, so ``--reuse`` can pick again without evolving) with, optionally,
+``pick_settings(cfg)`` (their values as the plugin reads them, so two spellings of one pick
+compare equal); or a plain function
 ``make(cfg) -> FitnessFunction``. ``build`` builds what the fitness needs (an env, a scenario),
 so that a wrong name fails before generation 0.
 
@@ -72,6 +74,17 @@ def pick_keys(cfg: RunConfig) -> tuple[str, ...]:
     """The ``[fitness]`` settings of the config's plugin that change only the final pick."""
     return tuple(getattr(load_plugin(cfg.fitness.kind, f"{cfg.path}: [fitness] kind"),
                          "pick_keys", ()))
+
+
+def pick_settings(cfg: RunConfig) -> dict[str, Any]:
+    """The values of the config's ``pick_keys`` settings, as its plugin reads them when it says
+    how (``pick_settings``), else as written."""
+    plugin = load_plugin(cfg.fitness.kind, f"{cfg.path}: [fitness] kind")
+    own = getattr(plugin, "pick_settings", None)
+    if own is not None:
+        return own(cfg)
+    keys = tuple(getattr(plugin, "pick_keys", ()))
+    return {k: v for k, v in cfg.fitness.settings.items() if k in keys}
 
 
 def build_fitness(cfg: RunConfig) -> FitnessFunction:

@@ -39,7 +39,7 @@ from ge.executors import build_executor
 from ge.fitness import FitnessFunction
 from ge.grammar import Grammar, load_grammar
 from ge.plot import plot_history
-from ge.plugins import build_fitness, pick_keys
+from ge.plugins import build_fitness, pick_keys, pick_settings
 from ge.stats import RunLog
 
 
@@ -279,9 +279,7 @@ def _evolution_part(cfg: RunConfig) -> RunConfig:
 
 
 def _pick_part(cfg: RunConfig) -> tuple[Any, ...]:
-    picking = pick_keys(cfg)
-    return (tuple(getattr(cfg.evaluation, k) for k in _PICK_KEYS),
-            {k: v for k, v in cfg.fitness.settings.items() if k in picking})
+    return tuple(getattr(cfg.evaluation, k) for k in _PICK_KEYS), pick_settings(cfg)
 
 
 def first_difference(run: Any, here: Any, where: str = "") -> str:

@@ -10,7 +10,8 @@ Both are folders of scenario files, ``recon_env/<set>/<version>/*.toml``, frozen
   written from docs/scenarios.md alone, for picking among a finished run's candidates and
   designating a configuration's tree; never trained on (the recon plugin refuses it in
   ``[fitness] scenarios``). A file loads as ``validation:STEM`` (the current version) or
-  ``validation:VERSION/STEM``; ``baselines.compare --validation-set [VERSION]`` flies it.
+  ``validation:VERSION/STEM``, a whole version as ``validation:VERSION/*`` in a config's
+  ``[fitness] validation_scenarios``; ``baselines.compare --validation-set [VERSION]`` flies it.
 """
 
 from __future__ import annotations
@@ -52,6 +53,14 @@ class HandWrittenSet:
         """The names that load each file of one version (``FOLDER:VERSION/STEM``)."""
         version = version or self.current
         return [f"{self.folder}:{version}/{p.stem}" for p in self.files(version)]
+
+    def expand(self, name: str) -> list[str]:
+        """``[name]``, or the names of every file of a version when ``name`` is
+        ``FOLDER:VERSION/*`` (ScenarioError for a version not shipped)."""
+        prefix = f"{self.folder}:"
+        if not (name.startswith(prefix) and name.endswith("/*")):
+            return [name]
+        return self.names(name.removeprefix(prefix).removesuffix("/*"))
 
     def path_of(self, name: str) -> Path:
         """The file that ``FOLDER:STEM`` or ``FOLDER:VERSION/STEM`` names."""

@@ -41,7 +41,7 @@ from __future__ import annotations
 import copy
 import importlib
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import gymnasium
@@ -59,7 +59,8 @@ from recon_env.generator import (
     parse_name,
     template_of,
 )
-from recon_env.scenario import VALIDATION_PREFIX
+from recon_env.handwritten import VALIDATION
+from recon_env.scenario import VALIDATION_PREFIX, ScenarioError
 from recon_env.seeds import (
     GENERATOR_REPORT,
     GENERATOR_TRAIN,
@@ -333,7 +334,7 @@ class ReconSettings:
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     refine_flight_model: str = "jsbsim"  # flight model of [evaluation] refine_top
     validation_flight_model: str = ""  # the final pick's validation; empty: flight_model
-    validation_scenarios: tuple[str, ...] = ()  # the final pick's validation; empty: scenarios
+    validation_scenarios: tuple[str, ...] = ()  # the final pick's; "validation:v1/*": all of v1
     team_prefix: str = ""  # non-empty: env_id is "module:function" of a parallel env, and
     others_tree: str = "patrol"  # agents with this name prefix share the tree; others fly this
     trim: bool = True  # the final tree: drop nodes while it scores no worse (describe)
@@ -350,8 +351,14 @@ def is_recon(cfg: RunConfig) -> bool:
 
 
 def settings(cfg: RunConfig) -> ReconSettings:
-    """The recon settings of a config's ``[fitness]`` table (ConfigError naming the key)."""
-    return build_section(ReconSettings, cfg.fitness.settings, cfg.path, "fitness")
+    """The recon settings of a config's ``[fitness]`` table (ConfigError naming the key), each
+    ``validation:VERSION/*`` in ``validation_scenarios`` replaced by that version's files."""
+    s = build_section(ReconSettings, cfg.fitness.settings, cfg.path, "fitness")
+    try:
+        names = tuple(n for name in s.validation_scenarios for n in VALIDATION.expand(name))
+    except ScenarioError as exc:
+        raise ConfigError(f"{cfg.path}: [fitness] validation_scenarios: {exc}") from exc
+    return replace(s, validation_scenarios=names)
 
 
 def _check_within(cfg: RunConfig, key: str, seeds: Sequence[int], allowed: range,
@@ -394,6 +401,11 @@ class ReconPlugin:
     """Checks the ``[fitness]`` settings and builds the rollout fitness."""
 
     pick_keys = ("validation_flight_model", "validation_scenarios")  # change only the pick
+
+    def pick_settings(self, cfg: RunConfig) -> dict[str, Any]:
+        """The pick keys' values, defaults filled in and wildcards expanded."""
+        s = settings(cfg)
+        return {key: getattr(s, key) for key in self.pick_keys}
 
     def check(self, cfg: RunConfig) -> None:
         from recon_env.flight import FLIGHT_MODELS

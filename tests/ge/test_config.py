@@ -161,6 +161,36 @@ def test_the_validation_set_picks_on_its_own_seeds_and_is_never_trained_on():
                                   "validation_scenarios": [name]}}, "c.toml")
 
 
+def test_a_whole_version_of_the_validation_set_is_named_by_a_wildcard():
+    from ge.fitnesses.recon import settings
+    from recon_env.handwritten import VALIDATION
+
+    def picked(*names):
+        return parse_config({"grammar": {"file": "recon"}, "evaluation": {
+            "episodes": 2, "validation_episodes": 5, "validation_seed": 1_000_000}, "fitness": {
+            "kind": "rollout", "scenarios": ["gen:hard~*"],
+            "validation_scenarios": list(names)}}, "c.toml")
+
+    both = settings(picked("validation:v1/*", "validation:v2/*")).validation_scenarios
+    assert both == (*VALIDATION.names("v1"), *VALIDATION.names("v2"))
+    assert len(both) == 39 and both[0] == "validation:v1/deep_airborne_start"
+    mixed = settings(picked("gen:hard~*", "validation:v2/*")).validation_scenarios
+    assert mixed == ("gen:hard~*", *VALIDATION.names("v2"))
+    with pytest.raises(ConfigError, match=r"c\.toml: \[fitness\] validation_scenarios: "
+                       r"validation 'v9': no such version \(versions: v1, v2\)"):
+        picked("validation:v9/*")
+
+
+def test_the_v12_configs_pick_on_all_of_v1_and_v2():
+    from ge.fitnesses.recon import settings
+    from recon_env.handwritten import VALIDATION
+
+    everything = (*VALIDATION.names("v1"), *VALIDATION.names("v2"))
+    for name in ("allpresets50", "transit50", "stare50", "lethal50"):
+        cfg = load_config(f"baselines/configs/ge_generator_{name}_v12.toml")
+        assert settings(cfg).validation_scenarios == everything, name
+
+
 def test_a_config_without_fitness_names_the_missing_table():
     with pytest.raises(ConfigError, match=r"c.toml: missing table \[fitness\]"):
         parse_config({"grammar": {"file": "santafe"}}, "c.toml")

@@ -121,6 +121,21 @@ def test_new_validation_scenarios_pick_again_without_evolving(tmp_path, finished
     assert fresh.summary["tree"]["success on unseen seeds"].endswith("of 40")  # 20 per scenario
 
 
+def test_the_same_pick_spelled_otherwise_reads_the_summary(tmp_path, monkeypatch):
+    from recon_env.handwritten import VALIDATION
+
+    def spelled(*names):
+        return config(tmp_path / "run", "evaluation.validation_seed=1000000",
+                      "evaluation.validation_episodes=1",
+                      "fitness.validation_scenarios=[" + ", ".join(f'"{n}"' for n in names) + "]")
+
+    run_evolution(spelled(*VALIDATION.names("v2")))
+    monkeypatch.setattr(ge.run, "run_evolution", no_evolution)
+    assert reuse_run(spelled("validation:v2/*"))["seed"] == 1  # the same twenty files
+    with pytest.raises(AssertionError, match="must not be evolved"):  # one file fewer: pick again
+        reuse_run(spelled(*VALIDATION.names("v2")[1:]))
+
+
 def test_a_run_hashed_by_the_versions_that_counted_every_field_resumes(tmp_path, finished):
     out = copy_run(finished, tmp_path / "copy")
     cfg = config(out, "evaluation.validation_episodes=3")
