@@ -16,6 +16,7 @@ is judged on its own.
 from __future__ import annotations
 
 import argparse
+import statistics
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -96,7 +97,8 @@ def _pooled(rows: dict[str, list[int]]) -> float:
 
 
 def to_markdown(found: Sequence[Standing], against: Sequence[str]) -> str:
-    """The table, and a line per flight model counting the trees level."""
+    """The table, and a line per flight model counting the trees level, with the median and
+    range of their pooled success (issue 23 reports a configuration's seeds that way)."""
     lines = [f"| tree | model | episodes | success | lead over the better of {', '.join(against)} "
              f"| level | worst row (its gap) | rows more than {FAR_BEHIND} behind |",
              "|---|---|---|---|---|---|---|---|"]
@@ -105,8 +107,10 @@ def to_markdown(found: Sequence[Standing], against: Sequence[str]) -> str:
                      f"| {s.lead:+.3f} | {'yes' if s.level else 'no'} "
                      f"| {s.worst_row} ({s.worst_gap:+.2f}) | {', '.join(s.far_behind) or '-'} |")
     for model in dict.fromkeys(s.flight_model for s in found):
-        mine = [s for s in found if s.flight_model == model]
-        lines.append(f"\n{model}: {sum(s.level for s in mine)} of {len(mine)} level")
+        mine = [s.success for s in found if s.flight_model == model]
+        level = sum(s.level for s in found if s.flight_model == model)
+        lines.append(f"\n{model}: {level} of {len(mine)} level; success median "
+                     f"{statistics.median(mine):.3f} ({min(mine):.3f}-{max(mine):.3f})")
     return "\n".join(lines) + "\n"
 
 

@@ -39,7 +39,10 @@ def test_each_flight_model_is_judged_alone():
         ("classify_first", "kinematic"), ("pick", "kinematic"), ("lucky", "kinematic"),
         ("pick", "jsbsim")]
     assert found[-1].lead == pytest.approx(-0.1) and found[-1].level is False
-    assert "jsbsim: 0 of 1 level" in standing.to_markdown(found, ["baseline"])
+    text = standing.to_markdown(found, ["baseline"])
+    assert "jsbsim: 0 of 1 level; success median 0.400 (0.400-0.400)" in text
+    # classify_first 21, pick 22 and lucky 26 of 30
+    assert "kinematic: 3 of 3 level; success median 0.733 (0.700-0.867)" in text
 
 
 @pytest.mark.parametrize("episodes, against, says", [
