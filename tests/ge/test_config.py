@@ -186,7 +186,8 @@ def test_the_v12_configs_pick_on_all_of_v1_and_v2():
     from recon_env.handwritten import VALIDATION
 
     everything = (*VALIDATION.names("v1"), *VALIDATION.names("v2"))
-    for name in ("allpresets50", "transit50", "stare50", "lethal50", "lessons50"):
+    for name in ("allpresets50", "transit50", "stare50", "lethal50", "lessons50",
+                 "lexicase50"):
         cfg = load_config(f"baselines/configs/ge_generator_{name}_v12.toml")
         assert settings(cfg).validation_scenarios == everything, name
 
