@@ -10,7 +10,13 @@ Several ``episodes.csv`` files are read as one (a tree flown alone beside the re
 flight of the same episodes); an episode in two of them is refused, not counted twice. Rows are
 the ``pooled_as`` labels of ``baselines.compare``; pooling rows (``suite v1 (all 15)``,
 ``gen: all N sets``) are not in ``episodes.csv``, so nothing is counted twice. Each flight model
-is judged on its own.
+is judged on its own. Files given with ``--references-in`` are read for the references'
+episodes alone, so the references' own flight can be read from a file that also holds other
+trees, whose names may clash with the trees judged (a seeded arm's ``seed5 (evolved)`` beside
+an unseeded one's):
+
+    python -m baselines.standing out/l33_jsb/episodes.csv \\
+        --references-in out/l25_jsb/episodes.csv --against baseline classify_first
 """
 
 from __future__ import annotations
@@ -124,9 +130,15 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="the reference trees, by their name in episodes.csv")
     parser.add_argument("--margin", type=float, default=LEVEL_MARGIN,
                         help="level: at least the better reference's success minus this")
+    parser.add_argument("--references-in", type=Path, nargs="+", default=[], metavar="EPISODES",
+                        help="episodes.csv files read for the references' episodes alone")
     args = parser.parse_args(argv)
     try:
-        found = standings(read_columns(args.episodes, NEEDED), args.against, args.margin)
+        episodes = read_columns(args.episodes, NEEDED)
+        if args.references_in:
+            episodes = [*episodes, *(e for e in read_columns(args.references_in, NEEDED)
+                                     if e[0] in args.against)]
+        found = standings(episodes, args.against, args.margin)
     except (EpisodesFileError, StandingError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -76,3 +76,15 @@ def test_the_cli_reads_several_files_as_one(tmp_path, capsys):
     assert capsys.readouterr().err == f"error: {refs}: no tree besides the references\n"
     assert standing.main([str(tmp_path / "pick.csv"), "--against", "baseline"]) == 2
     assert capsys.readouterr().err == "error: baseline: no jsbsim episodes of this reference tree\n"
+
+
+def test_references_in_reads_only_the_references_from_its_files(tmp_path, capsys):
+    header = "tree,scenario,pooled_as,flight_model,outcome,seed\n"
+    (tmp_path / "refs.csv").write_text(header + "baseline,f1,f1,jsbsim,timeout,0\n"
+                                       "seed5 (evolved),f1,f1,jsbsim,timeout,0\n")
+    (tmp_path / "pick.csv").write_text(header + "seed5 (evolved),f1,f1,jsbsim,success,0\n")
+    files = [str(tmp_path / "pick.csv"), str(tmp_path / "refs.csv")]
+    assert standing.main([*files, "--against", "baseline"]) == 2
+    assert "seed5 (evolved): jsbsim episode f1 seed 0 is given twice" in capsys.readouterr().err
+    assert standing.main([files[0], "--references-in", files[1], "--against", "baseline"]) == 0
+    assert "| seed5 (evolved) | jsbsim | 1 | 1.000 | +1.000 | yes |" in capsys.readouterr().out
