@@ -1,5 +1,6 @@
 """Config loading: shipped configs validate; bad keys, types and values name file and key."""
 
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -190,6 +191,16 @@ def test_the_v12_configs_pick_on_all_of_v1_and_v2():
                  "lexicase50"):
         cfg = load_config(f"baselines/configs/ge_generator_{name}_v12.toml")
         assert settings(cfg).validation_scenarios == everything, name
+
+
+def test_log_35s_config_is_log_33s_with_lexicase_selection_and_nothing_else():
+    control = load_config("baselines/configs/ge_generator_lessons50_v12.toml")
+    lexicase = load_config("baselines/configs/ge_generator_lexicase50_v12.toml")
+    assert (control.selection.method, lexicase.selection.method) == ("tournament", "lexicase")
+    assert lexicase == dataclasses.replace(
+        control, selection=dataclasses.replace(control.selection, method="lexicase"),
+        run=dataclasses.replace(control.run, out="results/ge_generator_lexicase50_v12"),
+        path=lexicase.path)
 
 
 def test_a_config_without_fitness_names_the_missing_table():
