@@ -188,18 +188,20 @@ def test_the_v12_configs_pick_on_all_of_v1_and_v2():
 
     everything = (*VALIDATION.names("v1"), *VALIDATION.names("v2"))
     for name in ("allpresets50", "transit50", "stare50", "lethal50", "lessons50",
-                 "lexicase50"):
+                 "lexicase50", "lethal_lexicase50"):
         cfg = load_config(f"baselines/configs/ge_generator_{name}_v12.toml")
         assert settings(cfg).validation_scenarios == everything, name
 
 
-def test_log_35s_config_is_log_33s_with_lexicase_selection_and_nothing_else():
-    control = load_config("baselines/configs/ge_generator_lessons50_v12.toml")
-    lexicase = load_config("baselines/configs/ge_generator_lexicase50_v12.toml")
+@pytest.mark.parametrize("control, name", [("lessons50", "lexicase50"),  # log 35
+                                           ("lethal50", "lethal_lexicase50")])  # log 36
+def test_a_lexicase_config_is_its_control_with_lexicase_selection_and_nothing_else(control, name):
+    control = load_config(f"baselines/configs/ge_generator_{control}_v12.toml")
+    lexicase = load_config(f"baselines/configs/ge_generator_{name}_v12.toml")
     assert (control.selection.method, lexicase.selection.method) == ("tournament", "lexicase")
     assert lexicase == dataclasses.replace(
         control, selection=dataclasses.replace(control.selection, method="lexicase"),
-        run=dataclasses.replace(control.run, out="results/ge_generator_lexicase50_v12"),
+        run=dataclasses.replace(control.run, out=f"results/ge_generator_{name}_v12"),
         path=lexicase.path)
 
 
